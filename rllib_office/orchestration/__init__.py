@@ -1,0 +1,1 @@
+"""Orchestration: configs to runs (Tune, the CLI's work), runs to tables and figures."""

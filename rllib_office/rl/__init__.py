@@ -1,0 +1,1 @@
+"""The RLlib glue: the only part of the package that imports ray.rllib."""

@@ -1,0 +1,113 @@
+"""The Social Game office as a gymnasium environment (`rllib_office/OfficeLearn-v0`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from rllib_office.errors import ConfigError
+from rllib_office.sim.office import Office
+from rllib_office.sim.scenario import HOURS, Scenario, load_scenario
+
+ENV_ID = "rllib_office/OfficeLearn-v0"
+# Bound of yesterday's demand / baseline: shifting can pile several hours' parts onto one hour.
+PREV_DEMAND_MAX = float(HOURS)
+
+
+class OfficeEnv(gym.Env):
+    """A price controller sets tomorrow's 10 hourly points for an office playing a Social Game.
+
+    ## Description
+    Each step is one working day (hours 08:00-18:00). The controller's points are shown to the
+    workers, who respond per the scenario's response model (office-env.md); the office pays the
+    utility's tariff for what it uses.
+
+    ## Action Space
+    | shape | dtype | range | meaning |
+    |---|---|---|---|
+    | (10,) | float32 | [-1, 1] | points `p = points_max / 2 (a + 1)` per hour; clipped; NaN/inf rejected |
+
+    ## Observation Space
+    `Box(0, high, (10 k + 1[round_day],), float32)`, the concatenation of the scenario's `observation` parts:
+    `price` (the day's tariff, $/kWh), `prev_demand` (yesterday's mean demand / baseline, ones on
+    the first day), `round_day` (the day's index within the episode, one value).
+
+    ## Rewards
+    `log_cost_regularized`: `-log(dbar . g) - lambda 1[sum(dbar) < d_hat]`; or `log_cost`,
+    `neg_cost` (see `rllib_office.sim.office._day_figures`).
+
+    ## Starting State / Episode End
+    Deterministic office; an episode is `episode_days` days (1, as in the paper), then terminated.
+
+    ## Info
+    `points`, `demand_wh`, `energy_kwh`, `cost_usd`, `co2_kg`, `penalty`, `day`.
+
+    ## Arguments
+    `scenario` (a shipped name, a YAML path or a Scenario) and keyword overrides of any scenario
+    field, e.g. `response="linear", multiplier=5, people=20`.
+
+    ## Version History
+    - v0: first version (scenarios `paper` and `officelearn-2021`).
+    """
+
+    metadata: dict[str, Any] = {"render_modes": []}
+
+    def __init__(self, scenario: str | Scenario = "paper", **overrides: Any) -> None:
+        self.scenario = load_scenario(scenario, **overrides)
+        self.office = Office(self.scenario)
+        highs = {
+            "price": np.full(HOURS, self.scenario.tariff.max()),
+            "prev_demand": np.full(HOURS, PREV_DEMAND_MAX),
+            "round_day": np.array([float(self.scenario.episode_days)]),
+        }
+        high = np.concatenate([highs[part] for part in self.scenario.observation])
+        high = high.astype(np.float32)
+        self.observation_space = spaces.Box(np.zeros_like(high), high, dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (HOURS,), np.float32)
+        self._price_obs = self.scenario.tariff.astype(np.float32)
+        self._day = 0
+        self._prev_demand = np.ones(HOURS)
+
+    def _get_obs(self) -> np.ndarray:
+        if self.scenario.observation == ("price",):
+            return self._price_obs.copy()
+        chunks = []
+        for part in self.scenario.observation:
+            if part == "price":
+                chunks.append(self.scenario.tariff)
+            elif part == "prev_demand":
+                chunks.append(self._prev_demand)
+            else:
+                chunks.append(np.array([float(self._day)]))
+        return np.concatenate(chunks).astype(np.float32)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        if options:
+            raise ConfigError(f"reset: unknown options {sorted(options)}; this env takes none")
+        self._day = 0
+        self._prev_demand = np.ones(HOURS)
+        return self._get_obs(), {}
+
+    def step(self, action: np.ndarray):
+        a = np.asarray(action)
+        if a.shape != (HOURS,):
+            raise ConfigError(f"action: expected shape ({HOURS},) (got {a.shape})")
+        out = self.office.evaluate(self.office.points_from_action(a[None, :]))
+        demand = out.demand_wh[0]
+        info = {
+            "points": out.points[0],
+            "demand_wh": demand,
+            "energy_kwh": out.energy_kwh.item(),
+            "cost_usd": out.cost_usd.item(),
+            "co2_kg": out.co2_kg.item(),
+            "penalty": out.penalty.item(),
+            "day": self._day,
+        }
+        self._prev_demand = demand / self.scenario.baseline
+        self._day += 1
+        terminated = self._day >= self.scenario.episode_days
+        return self._get_obs(), out.reward.item(), terminated, False, info

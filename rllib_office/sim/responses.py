@@ -1,0 +1,194 @@
+"""How workers respond to a day's points: the paper's text models and the 2021 code's variants.
+
+Every model maps points `p` (N, 10) and the workers' baselines `b` (U, 10) to demand (N, U, 10)
+in Wh per worker per hour. Each is one numba kernel looping over days and distinct workers, so
+one implementation serves a single env step (a few microseconds) and the oracle's millions of
+days alike. Floors and ceilings are per worker: `d_min = min(b) + f_floor (max(b) - min(b))`.
+The equations and tie rules are those of office-env.md.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from rllib_office.sim.scenario import HOURS, CurtailShiftParams, Scenario
+
+
+@dataclass(frozen=True)
+class Workers:
+    """The office's distinct workers: baselines (U, 10), floors and ceilings (U,), weights (U,).
+
+    Identical workers collapse to one row whose weight is their share, so 500 identical
+    people cost as much to simulate as one.
+    """
+
+    baseline: np.ndarray
+    floor: np.ndarray
+    ceiling: np.ndarray
+    weight: np.ndarray
+
+
+def make_workers(scenario: Scenario) -> Workers:
+    """Draw the office's workers (a lognormal scale of the baseline each when heterogeneous)."""
+    base = scenario.baseline[None, :].copy()
+    if scenario.heterogeneity_sd > 0:
+        rng = np.random.default_rng(scenario.people_seed)
+        sd = scenario.heterogeneity_sd
+        base = base * rng.lognormal(mean=-0.5 * sd**2, sigma=sd, size=(scenario.people, 1))
+    lo, hi = base.min(axis=1), base.max(axis=1)
+    return Workers(
+        baseline=base,
+        floor=lo + scenario.floor_fraction * (hi - lo),
+        ceiling=lo + scenario.ceiling_fraction * (hi - lo),
+        weight=np.full(base.shape[0], 1.0 / base.shape[0]),
+    )
+
+
+# -- deterministic models ------------------------------------------------------------------------
+# `kind` selects the effect; 0-2 are the paper's (clipped), 3-5 the 2021 code's (rescaled).
+_LINEAR, _SINUSOIDAL, _THRESHOLD_EXP, _LINEAR_2021, _SINUSOIDAL_2021, _THRESHOLD_EXP_2021 = range(6)
+
+
+@njit(cache=True)
+def _effect(kind: int, p: np.ndarray, m: float) -> np.ndarray:
+    """The points' effect on one day (10,): what a worker takes off the baseline."""
+    e = np.empty(p.shape[0])
+    for h in range(p.shape[0]):
+        if kind == _LINEAR or kind == _LINEAR_2021:
+            e[h] = m * p[h]
+        elif kind == _SINUSOIDAL:
+            e[h] = m * np.sin(p[h])
+        elif kind == _SINUSOIDAL_2021:
+            e[h] = m * np.sin(np.pi * p[h])
+        elif kind == _THRESHOLD_EXP:
+            e[h] = np.exp(p[h]) if p[h] > 5.0 else 0.0
+        else:  # _THRESHOLD_EXP_2021: m^3 p^2, kept only in hours above its own mean
+            e[h] = m**3 * p[h] ** 2
+    if kind == _THRESHOLD_EXP_2021:
+        mean = e.mean()
+        for h in range(p.shape[0]):
+            if not e[h] > mean:
+                e[h] = 0.0
+    return e
+
+
+@njit(cache=True)
+def _deterministic(kind, p, b, floor, ceiling, m):
+    """Paper text: d = clip(b - effect, d_min, d_max). 2021 code: o = b - effect mapped
+    affinely so min(o) -> d_min and max(o) -> d_max (a constant o maps to d_min)."""
+    n, u, hours = p.shape[0], b.shape[0], p.shape[1]
+    out = np.empty((n, u, hours))
+    for i in range(n):
+        e = _effect(kind, p[i], m)
+        for j in range(u):
+            o = b[j] - e
+            if kind < _LINEAR_2021:
+                out[i, j] = np.minimum(np.maximum(o, floor[j]), ceiling[j])
+            else:
+                lo, hi = o.min(), o.max()
+                span = hi - lo
+                for h in range(hours):
+                    unit = (o[h] - lo) / span if span > 0 else 0.0
+                    out[i, j, h] = floor[j] + unit * (ceiling[j] - floor[j])
+    return out
+
+
+# -- curtail and shift ---------------------------------------------------------------------------
+def window_table(window: int, nearest_first: bool) -> np.ndarray:
+    """(10, 2 window + 1): each hour's window, padded by repeating its last entry.
+
+    nearest_first orders each row by distance to t, then earlier hour (the paper's tie rule);
+    otherwise rows run lo..hi (the 2021 code's `lo + argmin`). Taking the first strict minimum
+    along a row applies the rule; the padding never changes the winner.
+    """
+    width = 2 * window + 1
+    table = np.empty((HOURS, width), dtype=np.int64)
+    for t in range(HOURS):
+        hours = np.arange(max(t - window, 0), min(t + window, HOURS - 1) + 1)
+        if nearest_first:
+            hours = hours[np.lexsort((hours, np.abs(hours - t)))]
+        table[t] = np.concatenate([hours, np.repeat(hours[-1:], width - len(hours))])
+    return table
+
+
+@njit(cache=True)
+def _curtail_shift(p, b, fixed, curtail, shift, curtail_hours, table, paper):
+    """d[h] = b[h] (fixed + curtail keep[h]) + shift sum_t b[t] 1[target(t) = h].
+
+    paper: curtail the `curtail_hours` highest-points hours among those strictly above the day's
+    minimum (stable: ties to the earlier hour); hour t's shiftable part moves to its window's
+    lowest-points hour only if that is strictly below p_t.
+    2021 code: curtail the `curtail_hours` lowest-points hours (stable); shift to the window's
+    first minimum, even on a tie with p_t.
+    """
+    n, u, hours = p.shape[0], b.shape[0], p.shape[1]
+    out = np.empty((n, u, hours))
+    keep = np.empty(hours)
+    target = np.empty(hours, dtype=np.int64)
+    for i in range(n):
+        pi = p[i]
+        keep[:] = 1.0
+        low = pi.min()
+        for _ in range(curtail_hours):
+            # the next hour by points (highest for the paper, lowest for 2021), earlier on ties
+            pick = -1
+            for h in range(hours):
+                if keep[h] == 0.0 or (paper and not pi[h] > low):
+                    continue
+                if pick < 0 or (pi[h] > pi[pick] if paper else pi[h] < pi[pick]):
+                    pick = h
+            if pick < 0:
+                break
+            keep[pick] = 0.0
+        for t in range(hours):
+            best = table[t, 0]
+            for c in range(1, table.shape[1]):
+                if pi[table[t, c]] < pi[best]:
+                    best = table[t, c]
+            target[t] = best if (not paper or pi[best] < pi[t]) else t
+        for j in range(u):
+            for h in range(hours):
+                out[i, j, h] = b[j, h] * (fixed + curtail * keep[h])
+            for t in range(hours):
+                out[i, j, target[t]] += shift * b[j, t]
+    return out
+
+
+ResponseFn = Callable[[np.ndarray, Workers], np.ndarray]
+
+# Models whose demand depends only on the order of the points (the oracle searches orderings).
+ORDER_ONLY = frozenset({"curtail_shift", "curtail_shift_2021"})
+_DETERMINISTIC_KIND = {
+    "linear": _LINEAR,
+    "sinusoidal": _SINUSOIDAL,
+    "threshold_exp": _THRESHOLD_EXP,
+    "linear_2021": _LINEAR_2021,
+    "sinusoidal_2021": _SINUSOIDAL_2021,
+    "threshold_exp_2021": _THRESHOLD_EXP_2021,
+}
+DETERMINISTIC = frozenset(_DETERMINISTIC_KIND)
+
+
+def response_fn(scenario: Scenario) -> ResponseFn:
+    """The active response model of a scenario, its parameters bound: (p, workers) -> demand."""
+    name, params = scenario.response, scenario.response_params
+    if isinstance(params, CurtailShiftParams):
+        paper = name == "curtail_shift"
+        table = window_table(params.shift_window, nearest_first=paper)
+        c = params
+
+        def respond(p: np.ndarray, w: Workers) -> np.ndarray:
+            return _curtail_shift(p, w.baseline, c.fixed, c.curtail, c.shift, c.curtail_hours, table, paper)
+
+        return respond
+    kind = _DETERMINISTIC_KIND[name]
+    m = float(getattr(params, "multiplier", 0.0))
+
+    def respond_deterministic(p: np.ndarray, w: Workers) -> np.ndarray:
+        return _deterministic(kind, p, w.baseline, w.floor, w.ceiling, m)
+
+    return respond_deterministic

@@ -1,0 +1,248 @@
+"""Scenarios: named, fully explicit presets of the office, loaded from YAML and validated once.
+
+A scenario file (`tune_configs/scenarios/NAME.yaml`) fixes every parameter of the simulation:
+people, tariff, the response model and its parameters, reward, lambda, d_hat, cost scale, the
+Social Game's cost and the carbon factor. Keyword overrides replace any field; `multiplier=` is
+a shorthand for the active response model's multiplier. Every mistake becomes a one-line
+`ConfigError` naming the field.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.paths import SCENARIO_DIR
+
+HOURS = 10
+
+ResponseName = Literal[
+    "linear",
+    "sinusoidal",
+    "threshold_exp",
+    "curtail_shift",
+    "linear_2021",
+    "sinusoidal_2021",
+    "threshold_exp_2021",
+    "curtail_shift_2021",
+]
+RESPONSE_NAMES: tuple[str, ...] = ResponseName.__args__  # type: ignore[attr-defined]
+ObservationPart = Literal["price", "prev_demand", "round_day"]
+RewardName = Literal["log_cost_regularized", "log_cost", "neg_cost"]
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class MultiplierParams(_Frozen):
+    """Points sensitivity m of the linear and sinusoidal models (and the 2021 threshold_exp)."""
+
+    multiplier: float = Field(ge=0.0, allow_inf_nan=False)
+
+
+class NoParams(_Frozen):
+    """The paper-text threshold_exp model has no parameter."""
+
+
+class CurtailShiftParams(_Frozen):
+    """Fractions of each hour's baseline that are fixed, curtailable and shiftable."""
+
+    fixed: float = Field(allow_inf_nan=False)
+    curtail: float = Field(ge=0.0, le=1.0, allow_inf_nan=False)
+    shift: float = Field(ge=0.0, le=1.0, allow_inf_nan=False)
+    curtail_hours: int = Field(ge=0, le=HOURS)
+    shift_window: int = Field(ge=0, le=HOURS - 1)
+
+    @model_validator(mode="after")
+    def _fractions_sum_to_one(self) -> CurtailShiftParams:
+        total = self.fixed + self.curtail + self.shift
+        if not math.isclose(total, 1.0, abs_tol=1e-9):
+            raise ValueError(
+                f"fixed + curtail + shift must be 1 (got {self.fixed} + {self.curtail} + "
+                f"{self.shift} = {total:g})"
+            )
+        return self
+
+
+class Responses(_Frozen):
+    """Parameters of every response model; the scenario's `response` picks the active one."""
+
+    linear: MultiplierParams
+    sinusoidal: MultiplierParams
+    threshold_exp: NoParams
+    curtail_shift: CurtailShiftParams
+    linear_2021: MultiplierParams
+    sinusoidal_2021: MultiplierParams
+    threshold_exp_2021: MultiplierParams
+    curtail_shift_2021: CurtailShiftParams
+
+    @field_validator("curtail_shift")
+    @classmethod
+    def _paper_fixed_not_negative(cls, v: CurtailShiftParams) -> CurtailShiftParams:
+        # Only the published 2021 code runs with a negative fixed part; the paper's text does not.
+        if v.fixed < 0:
+            raise ValueError(f"fixed must be >= 0 for the paper's curtail_shift (got {v.fixed})")
+        return v
+
+
+def _readonly(values: list[float]) -> np.ndarray:
+    a = np.asarray(values, dtype=np.float64)
+    a.flags.writeable = False
+    return a
+
+
+def _ten(v: list[float], what: str) -> list[float]:
+    if len(v) != HOURS:
+        raise ValueError(f"{what} needs {HOURS} hourly values (got {len(v)})")
+    return v
+
+
+class Scenario(_Frozen):
+    """One office: who works there, what they pay, how they respond, how the controller is scored."""
+
+    name: str
+    source: Literal["paper", "officelearn-2021", "extension"]
+    description: str = ""
+    people: int = Field(ge=1)
+    billed_people: float = Field(gt=0.0, allow_inf_nan=False)
+    heterogeneity_sd: float = Field(ge=0.0, allow_inf_nan=False)
+    people_seed: int
+    baseline_wh: list[float]
+    floor_fraction: float = Field(ge=0.0, le=1.0)
+    ceiling_fraction: float = Field(ge=0.0, le=1.0)
+    tariff_usd_per_kwh: list[float]
+    points_max: float = Field(gt=0.0, allow_inf_nan=False)
+    response: ResponseName
+    responses: Responses
+    reward: RewardName
+    penalty_lambda: float = Field(ge=0.0, allow_inf_nan=False)
+    d_hat_wh: float = Field(ge=0.0, allow_inf_nan=False)
+    business_days_per_year: int = Field(ge=1, le=366)
+    social_game_usd_per_year: float = Field(ge=0.0, allow_inf_nan=False)
+    carbon_lb_per_kwh: float = Field(ge=0.0, allow_inf_nan=False)
+    observation: tuple[ObservationPart, ...] = ("price",)
+    episode_days: int = Field(ge=1)
+
+    @field_validator("baseline_wh")
+    @classmethod
+    def _baseline(cls, v: list[float]) -> list[float]:
+        _ten(v, "baseline_wh")
+        if not all(math.isfinite(x) and x > 0 for x in v):
+            raise ValueError("baseline_wh values must be finite and > 0")
+        return v
+
+    @field_validator("tariff_usd_per_kwh")
+    @classmethod
+    def _tariff(cls, v: list[float]) -> list[float]:
+        _ten(v, "tariff_usd_per_kwh")
+        if not all(math.isfinite(x) and x > 0 for x in v):
+            raise ValueError("tariff_usd_per_kwh values must be finite and > 0")
+        return v
+
+    @field_validator("observation")
+    @classmethod
+    def _observation(cls, v: tuple[str, ...]) -> tuple[str, ...]:
+        if not v or len(set(v)) != len(v):
+            raise ValueError("observation must list one or more distinct parts")
+        return v
+
+    @model_validator(mode="after")
+    def _floor_below_ceiling(self) -> Scenario:
+        if self.floor_fraction >= self.ceiling_fraction:
+            raise ValueError(
+                f"floor_fraction ({self.floor_fraction}) must be below ceiling_fraction "
+                f"({self.ceiling_fraction})"
+            )
+        return self
+
+    # -- derived views (never stored twice) -------------------------------------------------
+    @cached_property
+    def baseline(self) -> np.ndarray:
+        return _readonly(self.baseline_wh)
+
+    @cached_property
+    def tariff(self) -> np.ndarray:
+        return _readonly(self.tariff_usd_per_kwh)
+
+    @property
+    def response_params(self) -> BaseModel:
+        return getattr(self.responses, self.response)
+
+    @property
+    def kg_co2_per_kwh(self) -> float:
+        return self.carbon_lb_per_kwh * LB_TO_KG
+
+    @property
+    def social_game_usd_per_day(self) -> float:
+        return self.social_game_usd_per_year / self.business_days_per_year
+
+
+LB_TO_KG = 0.45359237  # exact, by the international avoirdupois pound
+
+
+def available_scenarios() -> list[str]:
+    """Names of the shipped scenario files."""
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of scenario fields")
+    return data
+
+
+def _apply_overrides(data: dict[str, Any], overrides: dict[str, Any], source: str) -> None:
+    allowed = set(Scenario.model_fields) | {"multiplier"}
+    for key, value in overrides.items():
+        if key not in allowed:
+            raise ConfigError(f"{source}: unknown override {key!r}; allowed: {', '.join(sorted(allowed))}")
+        if key == "multiplier":
+            continue
+        data[key] = value
+    if "multiplier" in overrides:
+        active = data.get("response")
+        params = data.get("responses", {}).get(active)
+        if not isinstance(params, dict) or "multiplier" not in params:
+            with_m = [n for n, p in data.get("responses", {}).items() if "multiplier" in (p or {})]
+            raise ConfigError(
+                f"{source}: multiplier: response {active!r} has no multiplier; "
+                f"models with one: {', '.join(with_m)}"
+            )
+        data["responses"] = {**data["responses"], active: {**params, "multiplier": overrides["multiplier"]}}
+
+
+def load_scenario(scenario: str | Path | Scenario = "paper", **overrides: Any) -> Scenario:
+    """A validated Scenario from a shipped name, a YAML path or a Scenario, with field overrides."""
+    if isinstance(scenario, Scenario):
+        data = scenario.model_dump()
+        source = f"scenario {scenario.name!r}"
+    else:
+        path = Path(scenario)
+        if path.suffix not in (".yaml", ".yml"):
+            path = SCENARIO_DIR / f"{scenario}.yaml"
+            if not path.exists():
+                raise ConfigError(
+                    f"scenario: unknown scenario {str(scenario)!r}; "
+                    f"available: {', '.join(available_scenarios())}"
+                )
+        elif not path.exists():
+            raise ConfigError(f"scenario: file {str(path)!r} does not exist")
+        data = _read_yaml(path)
+        source = f"scenario {data.get('name', path.stem)!r}"
+    _apply_overrides(data, overrides, source)
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(format_validation_error(source, exc)) from None
