@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# The README's test command: set up .venv if needed, then lint and run the whole suite.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+.venv/bin/ruff check rllib_office tests scripts
+exec .venv/bin/python -m pytest "$@"
