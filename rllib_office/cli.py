@@ -56,6 +56,18 @@ def baselines(
         typer.echo(baselines_table(s, r))
 
 
+@app.command()
+@user_errors
+def quickstart() -> None:
+    """The README's main job: the baselines of both shipped scenarios (grows into the end-to-end run)."""
+    baselines(scenario=["paper", "officelearn-2021"], as_json=False)
+
+
+# -- dataset commands (rllib_office.data) ---------------------------------------------------------
+
+# -- training commands (rllib_office.rl) ----------------------------------------------------------
+
+
 @bench_app.command("env")
 @user_errors
 def bench_env_cmd(
