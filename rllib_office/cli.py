@@ -10,6 +10,7 @@ import functools
 import json
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import typer
@@ -64,8 +65,75 @@ def quickstart() -> None:
 
 
 # -- dataset commands (rllib_office.data) ---------------------------------------------------------
+dataset_app = typer.Typer(no_args_is_help=True, help="Offline datasets of simulated days: make, inspect, check.")
+app.add_typer(dataset_app, name="dataset")
+
+
+@dataset_app.command("generate")
+@user_errors
+def dataset_generate(
+    config: str = typer.Argument(..., help="Dataset config: a name in tune_configs/datasets/ or a YAML path."),
+    out: str = typer.Option(..., "--out", "-o", help="The dataset folder to create."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace a dataset already at --out."),
+    seed: int | None = typer.Option(None, "--seed", help="Override the config's seed."),
+    num_cpus: int | None = typer.Option(None, "--num-cpus", help="CPUs for Ray (default: all)."),
+) -> None:
+    """Simulate the config's days as Ray tasks and publish the dataset at --out when complete."""
+    from rllib_office.data.generate import generate_dataset
+
+    overrides = {} if seed is None else {"seed": seed}
+    path = generate_dataset(config, out, overwrite=overwrite, num_cpus=num_cpus, **overrides)
+    typer.echo(f"wrote {path}")
+
+
+@dataset_app.command("inspect")
+@user_errors
+def dataset_inspect(
+    path: str = typer.Argument(..., help="A dataset folder."),
+    as_json: bool = typer.Option(False, "--json", help="Print a JSON object instead of a table."),
+) -> None:
+    """Counts, spaces, provenance, and reward statistics per response type."""
+    from rllib_office.data.summary import summarize, summary_text
+
+    summary = summarize(path)
+    typer.echo(json.dumps(summary, indent=2) if as_json else summary_text(summary), nl=as_json)
+
+
+@dataset_app.command("validate")
+@user_errors
+def dataset_validate(
+    path: str = typer.Argument(..., help="A dataset folder."),
+    sample: int = typer.Option(4096, "--sample", min=0, help="Rows whose transitions are recomputed (0: all)."),
+) -> None:
+    """Schema, spaces, NaN/inf, checksums, files, counts; recomputes a sample of rows' rewards."""
+    from rllib_office.data.validate import validate_dataset
+
+    r = validate_dataset(path, sample=sample)
+    typer.echo(
+        f"ok: {r.path}: {r.rows:,} rows in {r.files} files; {r.recomputed_rows:,} rows recomputed "
+        f"from the environment; content sha256 {r.content_sha256}"
+    )
+
 
 # -- training commands (rllib_office.rl) ----------------------------------------------------------
+@app.command()
+@user_errors
+def train(
+    config: Path = typer.Argument(..., help="An experiment YAML (tune_configs/experiments/)."),
+    out: Path = typer.Option(..., "--out", "-o", help="Run folder; an interrupted run there resumes."),
+    set_: list[str] = typer.Option([], "--set", help="Override a field: --set online.real_days=400"),
+    num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
+) -> None:
+    """Run one experiment (a Ray Tune run of one trial) and write its tables and summary."""
+    from rllib_office.orchestration.config_files import parse_sets
+    from rllib_office.orchestration.experiment import load_experiment
+    from rllib_office.orchestration.runs import run_experiment
+
+    exp = load_experiment(config, parse_sets(set_))
+    summary = run_experiment(exp, out, num_cpus=num_cpus)
+    keys = ("real_days", "simulated_days", "data_cost_days", "final_usd_per_year", "eval_final_usd_per_year")
+    typer.echo(json.dumps({k: summary.get(k) for k in keys}))
+    typer.echo(f"tables and summary in {out}")
 
 
 @bench_app.command("env")
@@ -85,6 +153,32 @@ def bench_env_cmd(
         return
     for r in results:
         typer.echo(f"{r.scenario:<18} {r.people:>4} people  {r.days_per_s:>10,.0f} days/s  ({r.days} days)")
+
+
+# -- bench dataset (rllib_office.data) -------------------------------------------------------------
+@bench_app.command("dataset")
+@user_errors
+def bench_dataset_cmd(
+    config: str = typer.Option("paper", help="Dataset config to generate (into a temporary folder)."),
+    num_cpus: int | None = typer.Option(None, "--num-cpus", help="CPUs for Ray (default: all)."),
+    as_json: bool = typer.Option(False, "--json"),
+) -> None:
+    """Wall time and peak memory of generating and writing a dataset (default: the 768k paper one)."""
+    from rllib_office.data.bench import bench_dataset
+
+    r = bench_dataset(config, num_cpus=num_cpus)
+    if as_json:
+        typer.echo(json.dumps(r.as_dict()))
+        return
+    typer.echo(
+        f"{r.config}: {r.transitions:,} rows, {r.files} files, {r.bytes / 1e6:.0f} MB in {r.generate_s:.1f} s "
+        f"({r.rows_per_s:,.0f} rows/s; Ray start {r.ray_start_s:.1f} s more)\n"
+        f"peak RSS: driver + {r.workers} workers {r.work_peak_rss_bytes / 2**30:.2f} GiB; "
+        f"driver + all Ray processes {r.tree_peak_rss_bytes / 2**30:.2f} GiB"
+    )
+
+
+# -- end bench dataset ------------------------------------------------------------------------------
 
 
 def main() -> None:

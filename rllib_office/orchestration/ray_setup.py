@@ -12,7 +12,6 @@ _QUIET_ENV = {
     "RAY_DEDUP_LOGS": "1",
     "RAY_AIR_NEW_OUTPUT": "0",
     "RAY_DATA_DISABLE_PROGRESS_BARS": "1",
-    "TUNE_DISABLE_AUTO_CALLBACK_LOGGERS": "1",
     "RAY_USAGE_STATS_ENABLED": "0",
     "PYTHONWARNINGS": "ignore::DeprecationWarning",
 }
@@ -33,6 +32,8 @@ def init_ray(num_cpus: int | None = None, address: str | None = None, **kwargs: 
     import ray
 
     if not ray.is_initialized():
+        if address is None:
+            kwargs.setdefault("_node_ip_address", "127.0.0.1")  # a local Ray stays on loopback
         ray.init(
             num_cpus=num_cpus,
             address=address,

@@ -1,0 +1,71 @@
+"""Experiment (validated YAML) -> the RLlib AlgorithmConfig of the suite's SAC."""
+
+from __future__ import annotations
+
+from rllib_office.orchestration.experiment import Experiment
+from rllib_office.sim.env import ENV_ID, OfficeEnv
+
+
+def algorithm_config(exp: Experiment, init_weights: str | None = None):
+    """The OfficeSACConfig of an experiment; `init_weights` is a checkpoint to start from."""
+    from ray.rllib.core.rl_module.default_model_config import DefaultModelConfig
+
+    from rllib_office.rl.offline_input import TransitionOfflineData
+    from rllib_office.rl.sac import OfficeSACConfig
+
+    env_config = {"scenario": exp.scenario, **exp.scenario_overrides}
+    s = exp.sac
+    cfg = (
+        OfficeSACConfig()
+        .rl_module(
+            model_config=DefaultModelConfig(fcnet_hiddens=list(s.hidden), fcnet_activation=s.activation)
+        )
+        .training(
+            actor_lr=s.actor_lr,
+            critic_lr=s.critic_lr,
+            alpha_lr=s.alpha_lr,
+            adam_betas=tuple(s.adam_betas),
+            gamma=s.gamma,
+            tau=s.tau,
+            initial_alpha=s.initial_alpha,
+            twin_q=s.twin_q,
+            train_batch_size_per_learner=s.batch_size,
+            n_step=1,
+            initial_weights=init_weights,
+        )
+        .learners(num_learners=0)
+        .debugging(seed=exp.seed)
+        .reporting(min_time_s_per_iteration=0)
+    )
+    if exp.pretrain is not None:
+        env = OfficeEnv(**env_config)  # the spaces of the data (the env itself is not stepped)
+        p = exp.pretrain
+        cfg = (
+            cfg.environment(observation_space=env.observation_space, action_space=env.action_space)
+            .offline_data(input_=[str(p.dataset_path())], offline_data_class=TransitionOfflineData)
+            .training(
+                offline_updates_per_iteration=p.updates_per_iteration,
+                eval_env_id=ENV_ID,
+                eval_env_config=env_config,
+            )
+            .reporting(min_sample_timesteps_per_iteration=0, min_train_timesteps_per_iteration=0)
+        )
+    if exp.online is not None:
+        o = exp.online
+        cfg = (
+            cfg.environment(ENV_ID, env_config=env_config)
+            .env_runners(
+                num_env_runners=exp.num_env_runners,
+                num_envs_per_env_runner=o.days_per_iteration,
+                rollout_fragment_length=1,
+            )
+            .training(
+                updates_per_day=o.updates_per_day,
+                learning_starts_days=o.learning_starts_days,
+                eval_every_days=o.eval_every_days,
+                eval_days=o.eval_days,
+                replay_buffer_config={"type": "EpisodeReplayBuffer", "capacity": o.replay_capacity},
+            )
+            .reporting(min_sample_timesteps_per_iteration=o.days_per_iteration)
+        )
+    return cfg

@@ -1,0 +1,147 @@
+"""The experiment config: one validated description of a training run, read before Ray starts.
+
+Fields map one to one onto RLlib's SAC config (`rllib_office.rl.configs.algorithm_config`);
+a typo, a negative batch size or a dataset that does not exist fails here, in one line.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.orchestration.config_files import deep_merge, read_config
+from rllib_office.sim.scenario import load_scenario
+
+Kind = Literal["online_sac", "pretrain_sac", "offline_online_sac"]
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class SACParams(_Frozen):
+    """The paper's SAC (experiments.md, "The protocol"); RLlib defaults where it is silent."""
+
+    hidden: list[int] = Field(min_length=1)
+    activation: Literal["tanh", "relu", "elu", "silu"]
+    actor_lr: float = Field(gt=0)
+    critic_lr: float = Field(gt=0)
+    alpha_lr: float = Field(gt=0)
+    adam_betas: tuple[float, float]
+    gamma: float = Field(ge=0, le=1)
+    tau: float = Field(gt=0, le=1)
+    initial_alpha: float = Field(gt=0)
+    twin_q: bool
+    batch_size: int = Field(ge=1)
+
+
+class OnlineSchedule(_Frozen):
+    """How real days are deployed and learned from."""
+
+    real_days: int = Field(ge=1, description="stop after this many real (target) days")
+    days_per_iteration: int = Field(ge=1, description="days deployed with one policy before it learns")
+    updates_per_day: float = Field(ge=0)
+    learning_starts_days: int = Field(ge=0)
+    replay_capacity: int = Field(ge=1)
+    eval_every_days: int = Field(ge=1)
+    eval_days: int = Field(ge=1)
+    checkpoint_every_iterations: int = Field(ge=1)
+
+
+class PretrainSchedule(_Frozen):
+    """Offline SAC on a dataset of simulated days."""
+
+    dataset: str
+    epochs: float = Field(gt=0)
+    updates_per_iteration: int = Field(ge=1)
+    checkpoint_every_epochs: float = Field(gt=0)
+
+    def dataset_path(self) -> Path:
+        return Path(self.dataset).expanduser().resolve()
+
+    def dataset_rows(self) -> int:
+        import pyarrow.parquet as pq
+
+        files = sorted(self.dataset_path().rglob("*.parquet"))
+        return sum(pq.read_metadata(f).num_rows for f in files)
+
+    def iterations(self, batch_size: int) -> int:
+        return max(
+            1, math.ceil(self.epochs * self.dataset_rows() / (self.updates_per_iteration * batch_size))
+        )
+
+
+class ScoreParams(_Frozen):
+    """How a run's tables become scores (experiments.md, "The scores")."""
+
+    window_days: int = Field(ge=1, description="trailing window of the data cost and final cost")
+
+
+class Experiment(_Frozen):
+    """One training run (a Tune experiment of one trial)."""
+
+    name: str
+    kind: Kind
+    description: str = ""
+    scenario: str
+    scenario_overrides: dict[str, Any] = Field(default_factory=dict)
+    seed: int
+    num_env_runners: int = Field(ge=0)
+    sac: SACParams
+    online: OnlineSchedule | None = None
+    pretrain: PretrainSchedule | None = None
+    init_from: str | None = None
+    score: ScoreParams
+
+    @model_validator(mode="after")
+    def _parts_match_kind(self) -> Experiment:
+        needs = {
+            "online_sac": ("online",),
+            "pretrain_sac": ("pretrain",),
+            "offline_online_sac": ("online", "init_from"),
+        }[self.kind]
+        for part in ("online", "pretrain", "init_from"):
+            present = getattr(self, part) is not None
+            if part in needs and not present:
+                raise ValueError(f"kind {self.kind!r} needs `{part}`")
+            if part not in needs and present:
+                raise ValueError(f"kind {self.kind!r} takes no `{part}`")
+        if self.online is not None and self.online.real_days % self.online.days_per_iteration:
+            raise ValueError(
+                f"online.real_days ({self.online.real_days}) must be a multiple of "
+                f"online.days_per_iteration ({self.online.days_per_iteration})"
+            )
+        return self
+
+    def check_paths(self) -> None:
+        """Files the run reads must exist now, not deep inside a Ray worker later."""
+        if self.pretrain is not None:
+            path = self.pretrain.dataset_path()
+            if not path.exists() or not any(path.rglob("*.parquet")):
+                make = f"rllib-office dataset generate tune_configs/datasets/NAME.yaml --out {self.pretrain.dataset}"
+                raise ConfigError(
+                    f"experiment {self.name!r}: pretrain.dataset: {str(path)!r} holds no dataset; make it with `{make}`"
+                )
+        if self.init_from is not None:
+            from rllib_office.orchestration.runs import final_checkpoint
+
+            final_checkpoint(Path(self.init_from), field=f"experiment {self.name!r}: init_from")
+
+
+def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> Experiment:
+    """A validated Experiment from a YAML file (with `extends:`) and `--set` overrides."""
+    data = read_config(path)
+    if overrides:
+        data = deep_merge(data, overrides)
+    source = f"experiment {data.get('name', Path(path).stem)!r}"
+    try:
+        exp = Experiment.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(format_validation_error(source, exc)) from None
+    load_scenario(exp.scenario, **exp.scenario_overrides)  # the scenario must load too
+    exp.check_paths()
+    return exp

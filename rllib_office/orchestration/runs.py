@@ -1,0 +1,128 @@
+"""One training run on Ray Tune: start or resume it, show progress, write its tables and summary.
+
+Layout of a run folder `DIR` (`rllib-office train CONFIG --out DIR`):
+
+    DIR/experiment.json   the validated experiment config
+    DIR/tune/NAME/        Ray Tune's experiment folder (trials, checkpoints; `tune ls` reads it)
+    DIR/days.parquet      every real day deployed (rllib_office.rl.bookkeeping.DAY_COLUMNS)
+    DIR/evals.parquet     every evaluation of the deterministic policy (same columns)
+    DIR/summary.json      the scores (rllib_office.orchestration.scores) and the checkpoints
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from pathlib import Path
+from typing import Any
+
+from rllib_office.errors import ConfigError
+from rllib_office.orchestration.experiment import Experiment
+
+SUMMARY = "summary.json"
+
+
+def final_checkpoint(run_dir: Path, field: str = "run") -> Path:
+    """The last checkpoint of a finished run folder (named in its summary.json)."""
+    summary = run_dir / SUMMARY
+    if not summary.exists():
+        raise ConfigError(f"{field}: {str(run_dir)!r} is not a finished run (no {SUMMARY}); train it first")
+    ckpt = Path(json.loads(summary.read_text())["checkpoint"])
+    if not ckpt.exists():
+        raise ConfigError(f"{field}: checkpoint {str(ckpt)!r} named in {summary} does not exist")
+    return ckpt
+
+
+class _Progress:
+    """A tqdm bar over real days (online) or simulated days (pretraining)."""
+
+    def __init__(self, total: int, unit: str, key: str) -> None:
+        from tqdm import tqdm
+
+        self.bar = tqdm(total=total, unit=unit, dynamic_ncols=True, smoothing=0.1)
+        self.key = key
+
+    def callback(self):
+        from ray.tune import Callback
+
+        progress = self
+
+        class ProgressCallback(Callback):
+            def on_trial_result(
+                self, iteration: int, trials: list, trial: Any, result: dict, **info: Any
+            ) -> None:
+                done = int(result.get(progress.key, 0))
+                progress.bar.update(max(0, done - progress.bar.n))
+                cost = result.get("eval_cost_usd_per_day")
+                if cost is not None:
+                    progress.bar.set_postfix(eval_usd_per_day=f"{cost:.2f}")
+
+        return ProgressCallback()
+
+
+def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, progress: bool = True) -> dict:
+    """Train one experiment into `out` (resuming an interrupted run there); returns the summary."""
+    from ray import tune
+
+    from rllib_office.orchestration.algo_config import algorithm_config
+    from rllib_office.orchestration.ray_setup import init_ray
+    from rllib_office.orchestration.scores import summarize
+    from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, EVALS_FILE, REAL_DAYS, SIMULATED_DAYS, OfficeSAC
+
+    out = out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    saved = out / "experiment.json"
+    if saved.exists() and json.loads(saved.read_text()) != exp.model_dump(mode="json"):
+        raise ConfigError(f"--out: {out} holds a run of another config; choose another folder")
+    saved.write_text(json.dumps(exp.model_dump(mode="json"), indent=2))
+
+    init = str(final_checkpoint(Path(exp.init_from), "init_from")) if exp.init_from else None
+    config = algorithm_config(exp, init_weights=init)
+    if exp.online is not None:
+        stop, total, key, unit = {REAL_DAYS: exp.online.real_days}, exp.online.real_days, REAL_DAYS, "day"
+        every = exp.online.checkpoint_every_iterations
+    else:
+        p = exp.pretrain
+        iterations = p.iterations(exp.sac.batch_size)
+        total = iterations * p.updates_per_iteration * exp.sac.batch_size
+        stop, key, unit = {"training_iteration": iterations}, SIMULATED_DAYS, "row"
+        per_epoch = p.dataset_rows() / (p.updates_per_iteration * exp.sac.batch_size)
+        every = max(1, round(p.checkpoint_every_epochs * per_epoch))
+
+    init_ray(num_cpus=num_cpus)
+    storage = out / "tune"
+    bar = _Progress(total, unit, key) if progress else None
+    run_config = tune.RunConfig(
+        name=exp.name,
+        storage_path=str(storage),
+        stop=stop,
+        checkpoint_config=tune.CheckpointConfig(checkpoint_frequency=every, checkpoint_at_end=True),
+        failure_config=tune.FailureConfig(max_failures=0),
+        verbose=0,
+        callbacks=[bar.callback()] if bar else [],
+    )
+    start = time.time()
+    path = storage / exp.name
+    if tune.Tuner.can_restore(path):
+        tuner = tune.Tuner.restore(str(path), trainable=OfficeSAC, resume_errored=True, param_space=config)
+    else:
+        tuner = tune.Tuner(OfficeSAC, param_space=config, run_config=run_config)
+    results = tuner.fit()
+    if bar:
+        bar.bar.close()
+    result = results[0]
+    if result.error:
+        raise result.error
+    ckpt = Path(result.checkpoint.path)
+    for name in (DAYS_FILE, EVALS_FILE):
+        shutil.copyfile(ckpt / name, out / name)
+    counts = json.loads((ckpt / COUNTS_FILE).read_text())
+    checkpoints = (
+        sorted(str(Path(c.path)) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
+    )
+    wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
+    summary = summarize(exp, out, counts, wall_time_s=wall)
+    summary.update({"checkpoint": str(ckpt), "checkpoints": checkpoints, "tune_experiment": str(path)})
+    (out / SUMMARY).write_text(json.dumps(summary, indent=2))
+    return summary

@@ -1,0 +1,90 @@
+"""A run's scores from its tables: money against TOU and the oracle, carbon, data cost.
+
+Pure functions of `days.parquet` and `evals.parquet` (experiments.md, "The scores"):
+- deployed cost: what the building pays each real day, exploration included;
+- data cost: the number of real days before the trailing mean (window W, stated in the result)
+  of the deployed daily cost falls below TOU's and stays below to the end of the run;
+- annual cost = business days x $/day + the Social Game's yearly cost (every RL controller
+  runs the game); regret = what was paid above the oracle.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from rllib_office.orchestration.experiment import Experiment
+from rllib_office.sim.baselines import all_baselines
+from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
+from rllib_office.sim.scenario import Scenario, load_scenario
+
+
+def data_cost_days(cost: np.ndarray, tou_usd_per_day: float, window: int) -> int | None:
+    """Real days until the trailing mean cost falls below TOU and stays there; None if never."""
+    if len(cost) == 0:
+        return None
+    trailing = pd.Series(cost).rolling(window, min_periods=1).mean().to_numpy()
+    above = np.flatnonzero(trailing >= tou_usd_per_day)
+    if len(above) == 0:
+        return 0
+    last = int(above[-1])
+    return None if last == len(cost) - 1 else last + 1
+
+
+def _annual(scenario: Scenario, usd_per_day: float | None) -> float | None:
+    return None if usd_per_day is None else float(annual_cost_usd(usd_per_day, scenario, True))
+
+
+def summarize(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_s: float) -> dict[str, Any]:
+    """The summary.json of a finished run."""
+    scenario = load_scenario(exp.scenario, **exp.scenario_overrides)
+    base = all_baselines(scenario)
+    tou, oracle = base["tou"].usd_per_day, base["oracle"].usd_per_day
+    w = exp.score.window_days
+    days = pd.read_parquet(run_dir / "days.parquet")
+    evals = pd.read_parquet(run_dir / "evals.parquet")
+    cost = days["cost_usd"].to_numpy(float)
+    out: dict[str, Any] = {
+        "name": exp.name,
+        "kind": exp.kind,
+        "scenario": scenario.name,
+        "source": scenario.source,
+        "seed": exp.seed,
+        "real_days": int(counts["real_days"]),
+        "simulated_days": int(counts["simulated_days"]),
+        "window_days": w,
+        "tou_usd_per_day": tou,
+        "oracle_usd_per_day": oracle,
+        "tou_usd_per_year": base["tou"].usd_per_year,
+        "oracle_usd_per_year": base["oracle"].usd_per_year,
+        "wall_time_s": wall_time_s,
+    }
+    if len(cost):
+        trailing = pd.Series(cost).rolling(w, min_periods=1).mean()
+        final = float(cost[-w:].mean())
+        out.update(
+            {
+                "data_cost_days": data_cost_days(cost, tou, w),
+                "final_usd_per_day": final,
+                "final_usd_per_year": _annual(scenario, final),
+                "best_usd_per_year": _annual(scenario, float(trailing.min())),
+                "regret_usd": float((cost - oracle).sum()),
+                "final_regret_usd_per_year": _annual(scenario, final) - base["oracle"].usd_per_year,
+                "final_co2_kg_per_year": float(
+                    annual_co2_kg(days["co2_kg"].to_numpy()[-w:].mean(), scenario)
+                ),
+            }
+        )
+    if len(evals):
+        e = evals["cost_usd"].to_numpy(float)
+        out.update(
+            {
+                "eval_final_usd_per_year": _annual(scenario, float(e[-1])),
+                "eval_best_usd_per_year": _annual(scenario, float(e.min())),
+                "eval_first_usd_per_year": _annual(scenario, float(e[0])),
+            }
+        )
+    return out

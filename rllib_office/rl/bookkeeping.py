@@ -1,0 +1,65 @@
+"""Every real day deployed, and every evaluation of the deterministic policy, as table rows.
+
+The logs live inside the algorithm's checkpointed state, so a run resumed from a checkpoint
+continues its tables exactly where the checkpoint left them: no day lost, none counted twice.
+Rows are built from the env's `info` (office-env.md): the figures are never recomputed here.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+# Columns of DIR/days.parquet and of DIR/evals.parquet (the README documents them).
+DAY_COLUMNS = ("day", "iteration", "points", "cost_usd", "energy_kwh", "co2_kg", "reward", "penalty")
+
+
+class RowLog:
+    """Append-only columns; `day` numbers real days from 0 in the order they were deployed."""
+
+    def __init__(self, columns: tuple[str, ...]) -> None:
+        self.columns = columns
+        self._rows: dict[str, list[Any]] = {c: [] for c in columns}
+
+    def __len__(self) -> int:
+        return len(self._rows[self.columns[0]])
+
+    def append(self, **row: Any) -> None:
+        if set(row) != set(self.columns):
+            raise KeyError(f"row needs exactly {self.columns} (got {sorted(row)})")
+        for c in self.columns:
+            self._rows[c].append(row[c])
+
+    def frame(self) -> pd.DataFrame:
+        df = pd.DataFrame({c: self._rows[c] for c in self.columns})
+        if len(df):
+            df["points"] = [np.asarray(p, np.float64) for p in df["points"]]
+        return df
+
+    def write(self, path: Path) -> None:
+        frame = self.frame()
+        frame["points"] = [list(map(float, p)) for p in frame["points"]]
+        frame.to_parquet(path, index=False)
+
+    def get_state(self) -> dict[str, list[Any]]:
+        return {c: list(v) for c, v in self._rows.items()}
+
+    def set_state(self, state: dict[str, list[Any]]) -> None:
+        self._rows = {c: list(state[c]) for c in self.columns}
+
+
+def day_row(day: int, iteration: int, info: dict[str, Any], reward: float) -> dict[str, Any]:
+    """One deployed (or evaluated) day from the env's info."""
+    return {
+        "day": int(day),
+        "iteration": int(iteration),
+        "points": np.asarray(info["points"], np.float64).tolist(),
+        "cost_usd": float(info["cost_usd"]),
+        "energy_kwh": float(info["energy_kwh"]),
+        "co2_kg": float(info["co2_kg"]),
+        "reward": float(reward),
+        "penalty": bool(info["penalty"]),
+    }

@@ -1,0 +1,70 @@
+"""The paper's SAC networks as an RLlib RLModule: plain MLPs, critics on [obs, action].
+
+RLlib 2.60's default SAC critic encodes obs and action apart and fuses them; the paper (and
+most SAC code) uses one MLP on the concatenation. This module keeps RLlib's SAC forward passes,
+loss and action distribution (a squashed Gaussian from its catalog) and swaps in those MLPs:
+
+    pi:  obs            -> [hidden] x L (activation) -> 2 * action_dim   (mean, log std)
+    q:   [obs, action]  -> [hidden] x L (activation) -> 1               (twin and targets alike)
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch
+from ray.rllib.algorithms.sac.torch.default_sac_torch_rl_module import DefaultSACTorchRLModule
+from ray.rllib.core.columns import Columns
+from ray.rllib.core.models.base import ENCODER_OUT
+from ray.rllib.core.rl_module.rl_module import RLModule
+from ray.rllib.utils.annotations import override
+from torch import nn
+
+_ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "silu": nn.SiLU}
+
+
+def mlp(sizes: list[int], activation: str) -> nn.Sequential:
+    """Linear layers between `sizes`, the activation after each."""
+    layers: list[nn.Module] = []
+    for a, b in zip(sizes[:-1], sizes[1:], strict=True):
+        layers += [nn.Linear(a, b), _ACTIVATIONS[activation]()]
+    return nn.Sequential(*layers)
+
+
+class _Encoder(nn.Module):
+    """Maps a batch dict to {ENCODER_OUT: features}, as RLlib's SAC forward passes expect."""
+
+    def __init__(self, keys: tuple[str, ...], net: nn.Module) -> None:
+        super().__init__()
+        self.keys = keys
+        self.net = net
+
+    def forward(self, batch: dict[str, Any]) -> dict[str, torch.Tensor]:
+        x = batch[self.keys[0]] if len(self.keys) == 1 else torch.cat([batch[k] for k in self.keys], -1)
+        return {ENCODER_OUT: self.net(x)}
+
+
+class SACMLPTorchRLModule(DefaultSACTorchRLModule):
+    """SAC with the paper's networks; hidden sizes and activation from `model_config`
+    (`fcnet_hiddens`, `fcnet_activation`), so they stay config values."""
+
+    @override(RLModule)
+    def setup(self) -> None:
+        self.twin_q = self.model_config["twin_q"]
+        hidden = list(self.model_config["fcnet_hiddens"])
+        act = self.model_config["fcnet_activation"]
+        obs_dim = int(self.observation_space.shape[0])
+        act_dim = int(self.action_space.shape[0])
+        out = hidden[-1] if hidden else obs_dim
+        self.pi_encoder = _Encoder((Columns.OBS,), mlp([obs_dim, *hidden], act))
+        dist_dim = self.catalog.get_action_dist_cls(framework="torch").required_input_dim(self.action_space)
+        self.pi = nn.Linear(out, dist_dim)
+        if not self.inference_only:
+            q_in = obs_dim + act_dim
+            q_out = hidden[-1] if hidden else q_in
+            keys = (Columns.OBS, Columns.ACTIONS)
+            self.qf_encoder = _Encoder(keys, mlp([q_in, *hidden], act))
+            self.qf = nn.Linear(q_out, 1)
+            if self.twin_q:
+                self.qf_twin_encoder = _Encoder(keys, mlp([q_in, *hidden], act))
+                self.qf_twin = nn.Linear(q_out, 1)

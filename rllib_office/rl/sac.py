@@ -1,0 +1,331 @@
+"""The suite's SAC: RLlib's SAC Algorithm, Learner and RLModule, with a fast batch path.
+
+Online, each training iteration deploys `rollout_fragment_length` real days through the env
+runners, stores them as transitions, logs each as a row, and takes `updates_per_day` gradient
+steps per day in ONE `learner_group.update` call (minibatches of `train_batch_size_per_learner`).
+Offline (an `input_` dataset), it samples `self.offline_data`, as RLlib's CQL does, for
+`offline_updates_per_iteration` steps. `initial_weights` moves a pretrained RLModule in.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+from ray.rllib.algorithms.algorithm_config import AlgorithmConfig, NotProvided
+from ray.rllib.algorithms.sac import SAC, SACConfig
+from ray.rllib.core import COMPONENT_LEARNER, COMPONENT_LEARNER_GROUP, COMPONENT_RL_MODULE, DEFAULT_MODULE_ID
+from ray.rllib.core.columns import Columns
+from ray.rllib.core.rl_module.rl_module import RLModuleSpec
+from ray.rllib.execution.rollout_ops import synchronous_parallel_sample
+from ray.rllib.utils.annotations import override
+from ray.rllib.utils.metrics import (
+    ENV_RUNNER_RESULTS,
+    ENV_RUNNER_SAMPLING_TIMER,
+    LEARNER_RESULTS,
+    LEARNER_UPDATE_TIMER,
+    NUM_ENV_STEPS_SAMPLED_LIFETIME,
+    OFFLINE_SAMPLING_TIMER,
+    REPLAY_BUFFER_ADD_DATA_TIMER,
+    REPLAY_BUFFER_SAMPLE_TIMER,
+    SYNCH_WORKER_WEIGHTS_TIMER,
+    TIMERS,
+)
+
+from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
+from rllib_office.rl.learner import OfficeSACTorchLearner
+from rllib_office.rl.module import SACMLPTorchRLModule
+from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
+
+# Result keys of the suite (beside RLlib's): real days deployed and simulated days trained on.
+REAL_DAYS = "real_days"
+SIMULATED_DAYS = "simulated_days"
+EVAL_COST = "eval_cost_usd_per_day"
+DEPLOYED_COST = "deployed_cost_usd_per_day"
+OFFICE = "office"  # key of the suite's own state inside the algorithm's checkpointed state
+DAYS_FILE, EVALS_FILE, COUNTS_FILE = "days.parquet", "evals.parquet", "office_counts.json"
+MODULE_COMPONENT = f"{COMPONENT_LEARNER_GROUP}/{COMPONENT_LEARNER}/{COMPONENT_RL_MODULE}"
+
+
+class OfficeSACConfig(SACConfig):
+    """SACConfig plus the suite's schedule: updates per real day, evaluation, initial weights."""
+
+    def __init__(self, algo_class: type | None = None) -> None:
+        super().__init__(algo_class=algo_class or OfficeSAC)
+        self.updates_per_day = 1.0
+        self.learning_starts_days = 256
+        self.offline_updates_per_iteration = 100
+        self.eval_every_days = 50
+        self.eval_days = 1
+        self.initial_weights: str | None = None
+        self.adam_betas = (0.9, 0.999)
+        # The env on which the deterministic policy is evaluated (default: the training env).
+        self.eval_env_id: str | None = None
+        self.eval_env_config: dict[str, Any] = {}
+
+    @override(SACConfig)
+    def training(
+        self,
+        *,
+        updates_per_day: float = NotProvided,
+        learning_starts_days: int = NotProvided,
+        offline_updates_per_iteration: int = NotProvided,
+        eval_every_days: int = NotProvided,
+        eval_days: int = NotProvided,
+        initial_weights: str | None = NotProvided,
+        adam_betas: tuple[float, float] = NotProvided,
+        eval_env_id: str = NotProvided,
+        eval_env_config: dict[str, Any] = NotProvided,
+        **kwargs: Any,
+    ) -> OfficeSACConfig:
+        super().training(**kwargs)
+        given = {
+            "updates_per_day": updates_per_day,
+            "learning_starts_days": learning_starts_days,
+            "offline_updates_per_iteration": offline_updates_per_iteration,
+            "eval_every_days": eval_every_days,
+            "eval_days": eval_days,
+            "initial_weights": initial_weights,
+            "adam_betas": adam_betas,
+            "eval_env_id": eval_env_id,
+            "eval_env_config": eval_env_config,
+        }
+        for key, value in given.items():
+            if value is not NotProvided:
+                setattr(self, key, value)
+        return self
+
+    @override(SACConfig)
+    def get_default_learner_class(self) -> type:
+        return OfficeSACTorchLearner
+
+    @override(SACConfig)
+    def get_default_rl_module_spec(self) -> RLModuleSpec:
+        return RLModuleSpec(module_class=SACMLPTorchRLModule)
+
+    @override(SACConfig)
+    def validate(self) -> None:
+        super().validate()
+        if self.updates_per_day < 0:
+            self._value_error(f"updates_per_day must be >= 0 (got {self.updates_per_day})")
+        if self.offline_updates_per_iteration < 1:
+            self._value_error("offline_updates_per_iteration must be >= 1")
+        if self.eval_every_days < 1 or self.eval_days < 1:
+            self._value_error("eval_every_days and eval_days must be >= 1")
+
+
+class OfficeSAC(SAC):
+    """SAC whose training step takes the suite's batch path (see the module docstring)."""
+
+    @classmethod
+    @override(SAC)
+    def get_default_config(cls) -> OfficeSACConfig:
+        return OfficeSACConfig()
+
+    @override(SAC)
+    def setup(self, config: AlgorithmConfig) -> None:
+        super().setup(config)
+        self.day_log = RowLog(DAY_COLUMNS)
+        self.eval_log = RowLog(DAY_COLUMNS)
+        self._update_credit = 0.0
+        self._simulated_days = 0
+        self._eval_env: gym.Env | None = None
+        if self.config.initial_weights:
+            self.load_module_weights(self.config.initial_weights)
+
+    @override(SAC)
+    def _create_local_replay_buffer_if_necessary(self, config: Any) -> TransitionReplayBuffer | None:
+        """The suite's transition buffer in place of RLlib's episode buffers (online only)."""
+        if self.config.is_offline:
+            return None
+        capacity = int(self.config.replay_buffer_config.get("capacity", 1_000_000))
+        return TransitionReplayBuffer(capacity, seed=self.config.seed or 0)
+
+    # -- weights -----------------------------------------------------------------------------
+    def load_module_weights(self, checkpoint: str | Path) -> None:
+        """Module weights (not optimizer, not alpha) from an algorithm checkpoint or its module dir."""
+        path = Path(checkpoint)
+        module_dir = path / MODULE_COMPONENT if (path / MODULE_COMPONENT).exists() else path
+        self.restore_from_path(module_dir, component=MODULE_COMPONENT)
+
+    @property
+    def module(self) -> SACMLPTorchRLModule:
+        return self.learner_group._learner.module[DEFAULT_MODULE_ID]
+
+    def deterministic_actions(self, obs: np.ndarray) -> np.ndarray:
+        """The current policy's deterministic action (the squashed Gaussian's mean)."""
+        module = self.module
+        with torch.no_grad():
+            out = module.forward_inference(
+                {Columns.OBS: torch.as_tensor(np.atleast_2d(obs), dtype=torch.float32)}
+            )
+            dist = module.get_inference_action_dist_cls().from_logits(out[Columns.ACTION_DIST_INPUTS])
+            return dist.to_deterministic().sample().numpy()
+
+    # -- training ----------------------------------------------------------------------------
+    @override(SAC)
+    def training_step(self) -> None:
+        if self.config.is_offline:
+            return self._offline_step()
+        return self._online_step()
+
+    def _real_days(self) -> int:
+        return len(self.day_log)
+
+    def _online_step(self) -> None:
+        with self.metrics.log_time((TIMERS, ENV_RUNNER_SAMPLING_TIMER)):
+            episodes, env_runner_results = synchronous_parallel_sample(
+                worker_set=self.env_runner_group,
+                concat=True,
+                sample_timeout_s=self.config.sample_timeout_s,
+                _uses_new_env_runners=True,
+                _return_metrics=True,
+            )
+        self.metrics.aggregate(env_runner_results, key=ENV_RUNNER_RESULTS)
+        with self.metrics.log_time((TIMERS, REPLAY_BUFFER_ADD_DATA_TIMER)):
+            columns, costs = self._record_days(episodes)
+            self.local_replay_buffer.add(columns)
+        new_days = len(costs)
+        if costs:
+            self.metrics.log_value(DEPLOYED_COST, float(np.mean(costs)), window=1)
+        if len(self.local_replay_buffer) >= self.config.learning_starts_days:
+            self._update_credit += self.config.updates_per_day * new_days
+            n_updates = int(math.floor(self._update_credit + 1e-9))
+            self._update_credit -= n_updates
+            if n_updates:
+                batch_size = self.config.train_batch_size_per_learner
+                with self.metrics.log_time((TIMERS, REPLAY_BUFFER_SAMPLE_TIMER)):
+                    batch = learner_batch(self.local_replay_buffer.sample(n_updates * batch_size))
+                self._learn(batch, batch_size)
+                with self.metrics.log_time((TIMERS, SYNCH_WORKER_WEIGHTS_TIMER)):
+                    self.env_runner_group.sync_weights(
+                        from_worker_or_learner_group=self.learner_group, inference_only=True
+                    )
+        self._maybe_evaluate(new_days)
+        self._log_counts()
+
+    def _offline_step(self) -> None:
+        batch_size = self.config.train_batch_size_per_learner
+        n = self.config.offline_updates_per_iteration * batch_size
+        with self.metrics.log_time((TIMERS, OFFLINE_SAMPLING_TIMER)):
+            batch = self.offline_data.sample(num_samples=n)
+        self._learn(batch, batch_size)
+        self._simulated_days += n
+        if self.config.eval_env_id:
+            self.evaluate_policy()
+        self._log_counts()
+
+    def _learn(self, batch: Any, batch_size: int) -> None:
+        with self.metrics.log_time((TIMERS, LEARNER_UPDATE_TIMER)):
+            results = self.learner_group.update(
+                batch=batch,
+                minibatch_size=batch_size,
+                num_epochs=1,
+                shuffle_batch_per_epoch=False,
+                timesteps={NUM_ENV_STEPS_SAMPLED_LIFETIME: self._real_days()},
+            )
+        self.metrics.aggregate(results, key=LEARNER_RESULTS)
+
+    def _record_days(self, episodes: list[Any]) -> tuple[dict[str, np.ndarray], list[float]]:
+        """Transitions of the sampled episode chunks, and one day-table row per env step."""
+        obs, actions, rewards, next_obs, terminateds, costs = [], [], [], [], [], []
+        for ep in episodes:
+            o = np.asarray(ep.get_observations(), np.float32)
+            infos = ep.get_infos()
+            r = ep.get_rewards()
+            for t in range(len(ep)):
+                obs.append(o[t])
+                next_obs.append(o[t + 1])
+                actions.append(np.asarray(ep.get_actions(t), np.float32))
+                rewards.append(float(r[t]))
+                terminateds.append(bool(ep.is_terminated and t == len(ep) - 1))
+                info = infos[t + 1]
+                self.day_log.append(**day_row(self._real_days(), self.iteration, info, r[t]))
+                costs.append(float(info["cost_usd"]))
+        columns = {
+            Columns.OBS: np.stack(obs),
+            Columns.ACTIONS: np.stack(actions),
+            Columns.REWARDS: np.asarray(rewards, np.float32),
+            Columns.NEXT_OBS: np.stack(next_obs),
+            Columns.TERMINATEDS: np.asarray(terminateds, np.bool_),
+        }
+        return columns, costs
+
+    def _maybe_evaluate(self, new_days: int) -> None:
+        """Evaluate the deterministic policy each time `eval_every_days` real days have passed."""
+        every = self.config.eval_every_days
+        days = self._real_days()
+        if days // every == (days - new_days) // every and len(self.eval_log):
+            return
+        self.evaluate_policy()
+
+    def evaluate_policy(self) -> dict[str, Any]:
+        """Deploy the deterministic policy on a private copy of the env (never counted as data)."""
+        if self._eval_env is None:
+            cfg = self.config
+            env_id = cfg.eval_env_id or cfg.env
+            self._eval_env = gym.make(env_id, **dict(cfg.eval_env_config or cfg.env_config)).unwrapped
+        env = self._eval_env
+        obs, _ = env.reset(seed=self.config.seed)
+        rows = []
+        for _ in range(self.config.eval_days):
+            action = self.deterministic_actions(obs)[0]
+            obs, reward, terminated, truncated, info = env.step(action)
+            rows.append(day_row(self._real_days(), self.iteration, info, reward))
+            if terminated or truncated:
+                obs, _ = env.reset()
+        mean = {
+            k: float(np.mean([r[k] for r in rows])) for k in ("cost_usd", "energy_kwh", "co2_kg", "reward")
+        }
+        row = {**rows[-1], **mean, "penalty": any(r["penalty"] for r in rows)}
+        self.eval_log.append(**row)
+        self.metrics.log_value(EVAL_COST, row["cost_usd"], window=1)
+        return row
+
+    def _log_counts(self) -> None:
+        self.metrics.log_value(REAL_DAYS, self._real_days(), reduce="max", window=1)
+        self.metrics.log_value(SIMULATED_DAYS, self._simulated_days, reduce="max", window=1)
+
+    # -- state -------------------------------------------------------------------------------
+    @override(SAC)
+    def save_checkpoint(self, checkpoint_dir: str) -> None:
+        """RLlib's checkpoint, plus the day and evaluation tables as they stand at this point."""
+        super().save_checkpoint(checkpoint_dir)
+        self.day_log.write(Path(checkpoint_dir) / DAYS_FILE)
+        self.eval_log.write(Path(checkpoint_dir) / EVALS_FILE)
+        counts = {
+            REAL_DAYS: self._real_days(),
+            SIMULATED_DAYS: self._simulated_days,
+            "iteration": self.iteration,
+        }
+        (Path(checkpoint_dir) / COUNTS_FILE).write_text(json.dumps(counts))
+
+    @override(SAC)
+    def get_state(self, *args: Any, **kwargs: Any) -> dict[str, Any]:
+        state = super().get_state(*args, **kwargs)
+        state[OFFICE] = {
+            "days": self.day_log.get_state(),
+            "evals": self.eval_log.get_state(),
+            "update_credit": self._update_credit,
+            "simulated_days": self._simulated_days,
+            "replay": self.local_replay_buffer.get_state() if self.local_replay_buffer else None,
+        }
+        return state
+
+    @override(SAC)
+    def set_state(self, state: dict[str, Any]) -> None:
+        office = state.pop(OFFICE, None)
+        super().set_state(state)
+        if office is None:
+            return
+        self.day_log.set_state(office["days"])
+        self.eval_log.set_state(office["evals"])
+        self._update_credit = float(office["update_credit"])
+        self._simulated_days = int(office["simulated_days"])
+        if office["replay"] is not None and self.local_replay_buffer is not None:
+            self.local_replay_buffer.set_state(office["replay"])
