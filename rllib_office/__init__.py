@@ -16,6 +16,8 @@ __version__ = "0.1.0"
 if ENV_ID not in gym.registry:
     gym.register(id=ENV_ID, entry_point="rllib_office.sim.env:OfficeEnv")
 
+from rllib_office import noise  # noqa: E402
 from rllib_office.rl.registration import register as _register_with_rllib  # noqa: E402
 
 _register_with_rllib()
+noise.install()

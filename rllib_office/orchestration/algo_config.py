@@ -49,6 +49,7 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
                 eval_env_config=env_config,
             )
             .reporting(min_sample_timesteps_per_iteration=0, min_train_timesteps_per_iteration=0)
+            .offline_only()
         )
     if exp.online is not None:
         o = exp.online

@@ -22,8 +22,9 @@ def quiet_ray() -> None:
     for key, value in _QUIET_ENV.items():
         os.environ.setdefault(key, value)
     warnings.filterwarnings("ignore", category=DeprecationWarning)
-    for name in ("ray", "ray.rllib", "ray.tune", "ray.data", "ray.train"):
-        logging.getLogger(name).setLevel(logging.ERROR)
+    from rllib_office import noise
+
+    noise.install()
 
 
 def init_ray(num_cpus: int | None = None, address: str | None = None, **kwargs: Any):

@@ -55,7 +55,7 @@ class _Progress:
                 done = int(result.get(progress.key, 0))
                 progress.bar.update(max(0, done - progress.bar.n))
                 cost = result.get("eval_cost_usd_per_day")
-                if cost is not None:
+                if cost is not None and cost == cost:  # NaN: no evaluation this iteration
                     progress.bar.set_postfix(eval_usd_per_day=f"{cost:.2f}")
 
         return ProgressCallback()
@@ -124,5 +124,9 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
     summary = summarize(exp, out, counts, wall_time_s=wall)
     summary.update({"checkpoint": str(ckpt), "checkpoints": checkpoints, "tune_experiment": str(path)})
+    if exp.init_from:  # the pretraining's simulated days are this controller's too
+        pre = json.loads((Path(exp.init_from) / SUMMARY).read_text())["simulated_days"]
+        summary["simulated_days_pretraining"] = pre
+        summary["simulated_days"] += pre
     (out / SUMMARY).write_text(json.dumps(summary, indent=2))
     return summary

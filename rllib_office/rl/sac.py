@@ -100,6 +100,11 @@ class OfficeSACConfig(SACConfig):
                 setattr(self, key, value)
         return self
 
+    def offline_only(self) -> OfficeSACConfig:
+        """Train from `input_` alone: no env runners (as RLlib's MARWIL config does)."""
+        self._is_online = False
+        return self
+
     @override(SACConfig)
     def get_default_learner_class(self) -> type:
         return OfficeSACTorchLearner
