@@ -1,0 +1,92 @@
+"""Behaviour policies: who chose the actions of a dataset's days.
+
+A behaviour is a function of one environment variant that returns the actions of its days,
+`(days, 10)` float32 in the action space. It never computes rewards: the generator passes the
+actions through `Office.evaluate` (the one place rewards are computed), so every behaviour's
+rewards are the environment's by construction. Behaviours live in a small name -> function
+registry; `random` ships here, and other packages add theirs with `register_behaviour` (the SAC
+issue adds `sac`: the actions of a SAC run training in the variant, in the order it took them).
+
+The function runs inside a Ray task, so it must be importable (a module-level function) for Ray
+to ship it to the workers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from rllib_office.errors import format_validation_error
+from rllib_office.sim.env import OfficeEnv
+
+
+@dataclass(frozen=True)
+class BehaviourContext:
+    """What a behaviour sees of one environment variant."""
+
+    env: OfficeEnv  # the variant, fresh; a learning behaviour may step it
+    variant: int  # its index in metadata.json's `variants` (for a behaviour's own logs)
+    days: int  # how many actions to return
+    rng: np.random.Generator  # the variant's own stream (SeedSequence-derived): the only randomness
+    options: dict[str, Any] = field(default_factory=dict)  # the config's `behaviour.options`
+
+
+BehaviourFn = Callable[[BehaviourContext], np.ndarray]
+
+_REGISTRY: dict[str, tuple[BehaviourFn, type[BaseModel] | None]] = {}
+# Names that are promised but not yet registered, with where they come from.
+_PLANNED = {"sac": "arrives with the SAC issue (it registers it with register_behaviour)"}
+
+
+def register_behaviour(
+    name: str, fn: BehaviourFn, options: type[BaseModel] | None = None, *, replace: bool = False
+) -> None:
+    """Make `fn` available as `behaviour: {name: NAME, options: {...}}` in dataset configs.
+
+    `options` is the pydantic model the config's options must satisfy (checked when the config
+    is loaded, before any work starts); None means the behaviour takes no options.
+    """
+    if name in _REGISTRY and not replace and _REGISTRY[name][0] is not fn:
+        raise ValueError(f"behaviour {name!r} is already registered; pass replace=True to change it")
+    _REGISTRY[name] = (fn, options)
+
+
+def available_behaviours() -> list[str]:
+    return sorted(_REGISTRY)
+
+
+def get_behaviour(name: str) -> BehaviourFn:
+    """The registered function; a ValueError (shown as one line by config validation) otherwise."""
+    if name in _REGISTRY:
+        return _REGISTRY[name][0]
+    available = ", ".join(available_behaviours())
+    if name in _PLANNED:
+        raise ValueError(f"behaviour {name!r} {_PLANNED[name]}; available now: {available}")
+    raise ValueError(f"unknown behaviour {name!r}; available: {available}")
+
+
+def check_options(name: str, options: dict[str, Any]) -> dict[str, Any]:
+    """The options validated by the behaviour's model (defaults filled in), as a plain dict."""
+    get_behaviour(name)
+    model = _REGISTRY[name][1]
+    if model is None:
+        if options:
+            raise ValueError(f"behaviour {name!r} takes no options (got {', '.join(sorted(options))})")
+        return {}
+    try:
+        return model.model_validate(options).model_dump()
+    except ValidationError as exc:
+        raise ValueError(format_validation_error(f"behaviour {name!r} options", exc)) from None
+
+
+def random_behaviour(ctx: BehaviourContext) -> np.ndarray:
+    """Uniform actions over the action space: the paper's random pretraining data."""
+    space = ctx.env.action_space
+    return ctx.rng.uniform(space.low, space.high, (ctx.days, *space.shape)).astype(space.dtype)
+
+
+register_behaviour("random", random_behaviour)
