@@ -103,12 +103,14 @@ def dataset_inspect(
 @user_errors
 def dataset_validate(
     path: str = typer.Argument(..., help="A dataset folder."),
-    sample: int = typer.Option(4096, "--sample", min=0, help="Rows whose transitions are recomputed (0: all)."),
+    sample: int | None = typer.Option(
+        None, "--sample", min=0, help="Rows whose transitions are recomputed (0: all; default: a few thousand)."
+    ),
 ) -> None:
     """Schema, spaces, NaN/inf, checksums, files, counts; recomputes a sample of rows' rewards."""
     from rllib_office.data.validate import validate_dataset
 
-    r = validate_dataset(path, sample=sample)
+    r = validate_dataset(path) if sample is None else validate_dataset(path, sample=sample)
     typer.echo(
         f"ok: {r.path}: {r.rows:,} rows in {r.files} files; {r.recomputed_rows:,} rows recomputed "
         f"from the environment; content sha256 {r.content_sha256}"

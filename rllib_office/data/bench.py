@@ -87,7 +87,7 @@ class _PeakSampler(threading.Thread):
         return self.peak
 
 
-def bench_dataset(config: str = "paper", num_cpus: int | None = None) -> DatasetBench:
+def bench_dataset(config: str, num_cpus: int | None = None) -> DatasetBench:
     """Generate `config` into a temporary folder beside the real datasets, timed; then delete it."""
     from rllib_office.orchestration.ray_setup import init_ray
 
