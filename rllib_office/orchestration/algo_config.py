@@ -17,9 +17,7 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
     s = exp.sac
     cfg = (
         OfficeSACConfig()
-        .rl_module(
-            model_config=DefaultModelConfig(fcnet_hiddens=list(s.hidden), fcnet_activation=s.activation)
-        )
+        .rl_module(model_config=DefaultModelConfig(fcnet_hiddens=list(s.hidden), fcnet_activation=s.activation))
         .training(
             actor_lr=s.actor_lr,
             critic_lr=s.critic_lr,

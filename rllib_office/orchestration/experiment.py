@@ -70,9 +70,7 @@ class PretrainSchedule(_Frozen):
         return sum(pq.read_metadata(f).num_rows for f in files)
 
     def iterations(self, batch_size: int) -> int:
-        return max(
-            1, math.ceil(self.epochs * self.dataset_rows() / (self.updates_per_iteration * batch_size))
-        )
+        return max(1, math.ceil(self.epochs * self.dataset_rows() / (self.updates_per_iteration * batch_size)))
 
 
 class ScoreParams(_Frozen):

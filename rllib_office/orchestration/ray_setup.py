@@ -33,8 +33,6 @@ def init_ray(num_cpus: int | None = None, address: str | None = None, **kwargs: 
     import ray
 
     if not ray.is_initialized():
-        if address is None:
-            kwargs.setdefault("_node_ip_address", "127.0.0.1")  # a local Ray stays on loopback
         ray.init(
             num_cpus=num_cpus,
             address=address,

@@ -34,31 +34,37 @@ def final_checkpoint(run_dir: Path, field: str = "run") -> Path:
     return ckpt
 
 
-class _Progress:
-    """A tqdm bar over real days (online) or simulated days (pretraining)."""
+def progress_callback(total: int, unit: str, key: str):
+    """A Tune callback drawing a tqdm bar over real days (online) or simulated days (pretraining).
 
-    def __init__(self, total: int, unit: str, key: str) -> None:
-        from tqdm import tqdm
+    Tune pickles its callbacks with the experiment state, so the bar is made lazily in the
+    process that draws it and never pickled: a resumed run draws a fresh one.
+    """
+    from ray.tune import Callback
 
-        self.bar = tqdm(total=total, unit=unit, dynamic_ncols=True, smoothing=0.1)
-        self.key = key
+    class ProgressCallback(Callback):
+        def __init__(self) -> None:
+            self.bar = None
 
-    def callback(self):
-        from ray.tune import Callback
+        def __getstate__(self) -> dict:
+            return {**self.__dict__, "bar": None}
 
-        progress = self
+        def on_trial_result(self, iteration: int, trials: list, trial: Any, result: dict, **info: Any) -> None:
+            if self.bar is None:
+                from tqdm import tqdm
 
-        class ProgressCallback(Callback):
-            def on_trial_result(
-                self, iteration: int, trials: list, trial: Any, result: dict, **info: Any
-            ) -> None:
-                done = int(result.get(progress.key, 0))
-                progress.bar.update(max(0, done - progress.bar.n))
-                cost = result.get("eval_cost_usd_per_day")
-                if cost is not None and cost == cost:  # NaN: no evaluation this iteration
-                    progress.bar.set_postfix(eval_usd_per_day=f"{cost:.2f}")
+                self.bar = tqdm(total=total, unit=unit, dynamic_ncols=True, smoothing=0.1)
+            done = int(result.get(key, 0))
+            self.bar.update(max(0, done - self.bar.n))
+            cost = result.get("eval_cost_usd_per_day")
+            if cost is not None and cost == cost:  # NaN: no evaluation this iteration
+                self.bar.set_postfix(eval_usd_per_day=f"{cost:.2f}")
 
-        return ProgressCallback()
+        def on_experiment_end(self, trials: list, **info: Any) -> None:
+            if self.bar is not None:
+                self.bar.close()
+
+    return ProgressCallback()
 
 
 def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, progress: bool = True) -> dict:
@@ -92,7 +98,6 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
 
     init_ray(num_cpus=num_cpus)
     storage = out / "tune"
-    bar = _Progress(total, unit, key) if progress else None
     run_config = tune.RunConfig(
         name=exp.name,
         storage_path=str(storage),
@@ -100,7 +105,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
         checkpoint_config=tune.CheckpointConfig(checkpoint_frequency=every, checkpoint_at_end=True),
         failure_config=tune.FailureConfig(max_failures=0),
         verbose=0,
-        callbacks=[bar.callback()] if bar else [],
+        callbacks=[progress_callback(total, unit, key)] if progress else [],
     )
     start = time.time()
     path = storage / exp.name
@@ -109,8 +114,6 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     else:
         tuner = tune.Tuner(OfficeSAC, param_space=config, run_config=run_config)
     results = tuner.fit()
-    if bar:
-        bar.bar.close()
     result = results[0]
     if result.error:
         raise result.error
@@ -118,9 +121,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     for name in (DAYS_FILE, EVALS_FILE):
         shutil.copyfile(ckpt / name, out / name)
     counts = json.loads((ckpt / COUNTS_FILE).read_text())
-    checkpoints = (
-        sorted(str(Path(c.path)) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
-    )
+    checkpoints = sorted(str(Path(c.path)) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
     wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
     summary = summarize(exp, out, counts, wall_time_s=wall)
     summary.update({"checkpoint": str(ckpt), "checkpoints": checkpoints, "tune_experiment": str(path)})

@@ -73,9 +73,7 @@ def summarize(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_
                 "best_usd_per_year": _annual(scenario, float(trailing.min())),
                 "regret_usd": float((cost - oracle).sum()),
                 "final_regret_usd_per_year": _annual(scenario, final) - base["oracle"].usd_per_year,
-                "final_co2_kg_per_year": float(
-                    annual_co2_kg(days["co2_kg"].to_numpy()[-w:].mean(), scenario)
-                ),
+                "final_co2_kg_per_year": float(annual_co2_kg(days["co2_kg"].to_numpy()[-w:].mean(), scenario)),
             }
         )
     if len(evals):

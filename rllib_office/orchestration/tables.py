@@ -12,8 +12,7 @@ def baselines_table(scenario: Scenario, results: dict[str, BaselineResult]) -> s
     lines = [head, "-" * len(head)]
     for name, r in results.items():
         lines.append(
-            f"{name:<28}{r.usd_per_day:>10.2f}{r.usd_per_year:>11,.0f}{r.kwh_per_day:>10.1f}"
-            f"{r.co2_kg_per_year:>11,.0f}"
+            f"{name:<28}{r.usd_per_day:>10.2f}{r.usd_per_year:>11,.0f}{r.kwh_per_day:>10.1f}{r.co2_kg_per_year:>11,.0f}"
         )
     oracle = results.get("oracle")
     if oracle is not None:

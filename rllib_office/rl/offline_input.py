@@ -45,9 +45,7 @@ def _matrix(table: pa.Table, column: str, source: Path) -> np.ndarray:
     if pa.types.is_fixed_size_list(col.type):
         return np.asarray(col.flatten(), np.float32).reshape(len(col), col.type.list_size)
     if not pa.types.is_list(col.type) and not pa.types.is_large_list(col.type):
-        raise ConfigError(
-            f"offline input: {source}: column {column!r} must be a list of floats (is {col.type})"
-        )
+        raise ConfigError(f"offline input: {source}: column {column!r} must be a list of floats (is {col.type})")
     lengths = np.diff(np.asarray(col.offsets))
     if len(lengths) and (lengths != lengths[0]).any():
         raise ConfigError(f"offline input: {source}: column {column!r} has rows of different lengths")
@@ -98,7 +96,5 @@ class TransitionOfflineData(OfflineData):
     ) -> MultiAgentBatch:
         """A batch of `num_samples` transitions for one local learner."""
         if return_iterator or num_shards > 1:
-            raise ConfigError(
-                "offline input: the transition dataset feeds one local learner (num_learners=0)"
-            )
+            raise ConfigError("offline input: the transition dataset feeds one local learner (num_learners=0)")
         return learner_batch(self.buffer.sample(num_samples))

@@ -166,9 +166,7 @@ class OfficeSAC(SAC):
         """The current policy's deterministic action (the squashed Gaussian's mean)."""
         module = self.module
         with torch.no_grad():
-            out = module.forward_inference(
-                {Columns.OBS: torch.as_tensor(np.atleast_2d(obs), dtype=torch.float32)}
-            )
+            out = module.forward_inference({Columns.OBS: torch.as_tensor(np.atleast_2d(obs), dtype=torch.float32)})
             dist = module.get_inference_action_dist_cls().from_logits(out[Columns.ACTION_DIST_INPUTS])
             return dist.to_deterministic().sample().numpy()
 
@@ -284,9 +282,7 @@ class OfficeSAC(SAC):
             rows.append(day_row(self._real_days(), self.iteration, info, reward))
             if terminated or truncated:
                 obs, _ = env.reset()
-        mean = {
-            k: float(np.mean([r[k] for r in rows])) for k in ("cost_usd", "energy_kwh", "co2_kg", "reward")
-        }
+        mean = {k: float(np.mean([r[k] for r in rows])) for k in ("cost_usd", "energy_kwh", "co2_kg", "reward")}
         row = {**rows[-1], **mean, "penalty": any(r["penalty"] for r in rows)}
         self.eval_log.append(**row)
         self.metrics.log_value(EVAL_COST, row["cost_usd"], window=1)

@@ -1,0 +1,192 @@
+"""SAC runs under Ray on 2 CPUs: smoke runs of each trainer, their tables, weights, resume."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from rllib_office.errors import ConfigError
+from rllib_office.orchestration.experiment import load_experiment
+from rllib_office.orchestration.runs import run_experiment
+from rllib_office.rl.bookkeeping import DAY_COLUMNS
+from rllib_office.sim.env import OfficeEnv
+
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiments"
+SUMMARY_KEYS = {
+    "real_days",
+    "simulated_days",
+    "data_cost_days",
+    "window_days",
+    "final_usd_per_year",
+    "best_usd_per_year",
+    "regret_usd",
+    "final_regret_usd_per_year",
+    "final_co2_kg_per_year",
+    "eval_final_usd_per_year",
+    "checkpoint",
+}
+
+
+@pytest.fixture(scope="session")
+def smoke_dataset(ray_session, tmp_path_factory) -> Path:
+    from rllib_office.data.generate import generate_dataset
+
+    return generate_dataset("smoke", tmp_path_factory.mktemp("data") / "smoke", progress=False)
+
+
+@pytest.fixture(scope="session")
+def pretrained(ray_session, smoke_dataset, tmp_path_factory) -> tuple[Path, dict]:
+    exp = load_experiment(EXPERIMENTS / "pretrain_sac_smoke.yaml", {"pretrain": {"dataset": str(smoke_dataset)}})
+    out = tmp_path_factory.mktemp("runs") / "pretrain"
+    return out, run_experiment(exp, out, progress=False)
+
+
+def test_online_smoke_writes_tables_and_summary(ray_session, tmp_path):
+    exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml")
+    summary = run_experiment(exp, tmp_path / "run", progress=False)
+    days = pd.read_parquet(tmp_path / "run" / "days.parquet")
+    evals = pd.read_parquet(tmp_path / "run" / "evals.parquet")
+    assert tuple(days.columns) == DAY_COLUMNS and tuple(evals.columns) == DAY_COLUMNS
+    assert days["day"].tolist() == list(range(exp.online.real_days))
+    assert summary["real_days"] == exp.online.real_days and summary["simulated_days"] == 0
+    assert SUMMARY_KEYS <= set(summary)
+    # Evaluations are never data: every eval row sits at a real-day count the table reached.
+    assert evals["day"].max() == exp.online.real_days and len(evals) >= exp.online.real_days // 50
+    # The table's figures are the env's: recompute one deployed day from its points.
+    env = OfficeEnv(exp.scenario)
+    row = days.iloc[-1]
+    out = env.office.evaluate(np.asarray(row["points"])[None])
+    assert row["cost_usd"] == pytest.approx(out.cost_usd[0]) and row["reward"] == pytest.approx(out.reward[0])
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["real_days"] == exp.online.real_days
+
+
+def test_pretrain_smoke_counts_simulated_days_and_keeps_checkpoints(pretrained):
+    out, summary = pretrained
+    exp = load_experiment(EXPERIMENTS / "pretrain_sac_smoke.yaml", {"pretrain": {"dataset": summary_dataset(out)}})
+    p = exp.pretrain
+    assert summary["real_days"] == 0
+    assert summary["simulated_days"] == p.iterations(exp.sac.batch_size) * p.updates_per_iteration * exp.sac.batch_size
+    assert len(summary["checkpoints"]) >= 2  # one per epoch at least: the ablation fine-tunes them
+    assert len(pd.read_parquet(out / "days.parquet")) == 0  # pretraining deploys no real day
+
+
+def summary_dataset(run_dir: Path) -> str:
+    return json.loads((run_dir / "experiment.json").read_text())["pretrain"]["dataset"]
+
+
+def test_offline_online_smoke_starts_from_pretraining(pretrained, tmp_path):
+    pre_dir, pre = pretrained
+    exp = load_experiment(EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": str(pre_dir)})
+    summary = run_experiment(exp, tmp_path / "run", progress=False)
+    assert summary["real_days"] == exp.online.real_days
+    assert summary["simulated_days"] == pre["simulated_days"] == summary["simulated_days_pretraining"]
+    assert len(pd.read_parquet(tmp_path / "run" / "days.parquet")) == exp.online.real_days
+
+
+def test_pretrained_weights_really_arrive(pretrained):
+    from ray.rllib.core.columns import Columns
+    from ray.rllib.core.rl_module.rl_module import RLModule
+
+    from rllib_office.orchestration.algo_config import algorithm_config
+    from rllib_office.rl.sac import MODULE_COMPONENT
+
+    pre_dir, pre = pretrained
+    exp = load_experiment(EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": str(pre_dir)})
+    ckpt = Path(pre["checkpoint"])
+    algo = algorithm_config(exp, init_weights=str(ckpt)).build_algo()
+    try:
+        obs, _ = OfficeEnv(exp.scenario).reset(seed=0)
+        pretrained_module = RLModule.from_checkpoint(ckpt / MODULE_COMPONENT / "default_policy")
+        batch = {Columns.OBS: torch.as_tensor(obs[None])}
+        with torch.no_grad():
+            want = pretrained_module.forward_inference(batch)[Columns.ACTION_DIST_INPUTS]
+            deployed = algo.env_runner.module.forward_inference(batch)[Columns.ACTION_DIST_INPUTS]
+        torch.testing.assert_close(deployed, want)  # the policy that acts on real day 0
+        dist = pretrained_module.get_inference_action_dist_cls().from_logits(want)
+        np.testing.assert_allclose(algo.deterministic_actions(obs), dist.to_deterministic().sample().numpy(), rtol=1e-6)
+        # And a fresh module would not have matched.
+        fresh = algorithm_config(exp).build_algo()
+        try:
+            with torch.no_grad():
+                other = fresh.env_runner.module.forward_inference(batch)[Columns.ACTION_DIST_INPUTS]
+            assert not torch.allclose(other, want)
+        finally:
+            fresh.stop()
+    finally:
+        algo.stop()
+
+
+def _checkpoints(run: Path) -> list[Path]:
+    return sorted(run.glob("tune/*/*/checkpoint_*"))
+
+
+def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
+    run = tmp_path / "run"
+    cmd = [
+        sys.executable,
+        "-m",
+        "rllib_office.cli",
+        "train",
+        str(EXPERIMENTS / "online_sac_smoke.yaml"),
+        "--out",
+        str(run),
+        "--num-cpus",
+        "2",
+        "--set",
+        "online.real_days=400",
+        "--set",
+        "online.checkpoint_every_iterations=4",
+    ]
+    env = {**os.environ, "RAY_ADDRESS": ""}
+    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env)
+    deadline = time.time() + 240
+    while len(_checkpoints(run)) < 2 and time.time() < deadline and first.poll() is None:
+        time.sleep(0.5)
+    assert first.poll() is None, "the run ended before it could be killed"
+    os.killpg(first.pid, signal.SIGKILL)
+    first.wait()
+    assert not (run / "summary.json").exists()
+    second = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+    assert second.returncode == 0, second.stderr[-2000:]
+    days = pd.read_parquet(run / "days.parquet")
+    assert days["day"].tolist() == list(range(400))
+    assert json.loads((run / "summary.json").read_text())["real_days"] == 400
+
+
+@pytest.mark.parametrize(
+    "overrides, field",
+    [
+        ({"sac": {"bogus": 1}}, "sac.bogus: unknown field"),
+        ({"sac": {"batch_size": -256}}, "sac.batch_size"),
+        ({"pretrain": {"dataset": "/nonexistent/dataset"}}, "pretrain.dataset"),
+        ({"online": {"real_days": 205}}, "multiple of"),
+    ],
+)
+def test_bad_config_fails_in_one_line_before_ray(overrides, field):
+    name = "pretrain_sac_smoke.yaml" if "pretrain" in overrides else "online_sac_smoke.yaml"
+    with pytest.raises(ConfigError) as exc:
+        load_experiment(EXPERIMENTS / name, overrides)
+    assert field in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_bad_config_on_the_command_line_exits_2_without_starting_ray(tmp_path):
+    t = time.time()
+    out = subprocess.run(
+        [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "online_sac_smoke.yaml"),
+         "--out", str(tmp_path / "r"), "--set", "sac.batch_size=-1"],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 2
+    assert "sac.batch_size" in out.stderr and out.stderr.strip().count("\n") == 0
+    assert not (tmp_path / "r").exists()  # nothing was started, nothing written
+    assert time.time() - t < 60
