@@ -143,8 +143,7 @@ def check_against_scenario(config: DatasetConfig, source: str) -> Scenario:
     for param, dist in config.randomize.items():
         if param not in allowed:
             raise ConfigError(
-                f"{source}: randomize.{param}: not a float scenario parameter; allowed: "
-                f"{', '.join(sorted(allowed))}"
+                f"{source}: randomize.{param}: not a float scenario parameter; allowed: {', '.join(sorted(allowed))}"
             )
         for response in config.responses:
             for value in (dist.low, dist.high):

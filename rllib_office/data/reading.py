@@ -37,9 +37,7 @@ def read_table(path: Path, fmt: str, schema: pa.Schema, columns: Sequence[str] |
         raise DatasetError(f"{path.name}: not readable as {kind} ({str(exc).splitlines()[0]})") from None
     for name in schema.names:
         if table.column(name).null_count:
-            raise DatasetError(
-                f"{path.name}: column {name!r} is missing in {table.column(name).null_count} rows"
-            )
+            raise DatasetError(f"{path.name}: column {name!r} is missing in {table.column(name).null_count} rows")
     return table.select(list(columns)) if columns else table
 
 

@@ -25,9 +25,7 @@ def summarize(path: str | Path) -> dict[str, Any]:
     schema = arrow_schema(params)
     wanted = [RESPONSE, REWARDS, *params]
     tables = [read_table(path / f["name"], meta["format"], schema, wanted) for f in meta["files"]]
-    columns = {
-        c: np.concatenate([t.column(c).to_numpy(zero_copy_only=False) for t in tables]) for c in wanted
-    }
+    columns = {c: np.concatenate([t.column(c).to_numpy(zero_copy_only=False) for t in tables]) for c in wanted}
     per_response = {}
     for response, counts in meta["counts"]["per_response"].items():
         mask = columns[RESPONSE] == meta["response_names"].index(response)
@@ -74,9 +72,7 @@ def summary_text(s: dict[str, Any]) -> str:
         f"created {s['created_at']} at commit {(s['git_commit'] or 'unknown')[:12]}; "
         f"content sha256 {s['content_sha256'][:16]}",
     ]
-    head = (
-        f"{'response':<22}{'rows':>9}{'variants':>9}{'reward mean':>13}{'std':>8}{'min':>9}{'max':>9}  params"
-    )
+    head = f"{'response':<22}{'rows':>9}{'variants':>9}{'reward mean':>13}{'std':>8}{'min':>9}{'max':>9}  params"
     lines += ["", head, "-" * len(head)]
     for name, e in s["per_response"].items():
         r = e.get("reward", {k: float("nan") for k in ("mean", "std", "min", "max")})

@@ -89,9 +89,7 @@ class _Context:
         self.params = list(meta["config"]["randomize"])
         self.schema = arrow_schema(self.params)
         if {f.name: str(f.type) for f in self.schema} != meta["columns"]:
-            raise DatasetError(
-                f"{METADATA_FILE}: its columns are not this code's schema {meta['schema_version']}"
-            )
+            raise DatasetError(f"{METADATA_FILE}: its columns are not this code's schema {meta['schema_version']}")
         self.obs_space = space_from_dict(meta["observation_space"])
         self.act_space = space_from_dict(meta["action_space"])
         self.base = Scenario.model_validate(meta["source_scenario"])
@@ -105,9 +103,7 @@ def _check_file_list(path: Path, meta: dict[str, Any]) -> None:
     present = {p.name for p in path.iterdir()} - {METADATA_FILE}
     missing = [n for n in listed if n not in present]
     if missing:
-        raise DatasetError(
-            f"{missing[0]}: missing (listed in {METADATA_FILE}; {len(missing)} missing in all)"
-        )
+        raise DatasetError(f"{missing[0]}: missing (listed in {METADATA_FILE}; {len(missing)} missing in all)")
     extra = sorted(present - set(listed))
     if extra:
         raise DatasetError(f"{extra[0]}: not listed in {METADATA_FILE} (a stray file; {len(extra)} in all)")
@@ -196,13 +192,10 @@ def _check_counts(ctx: _Context) -> None:
     for v in ctx.variants:
         if ctx.rows_per_variant[v.index] != v.days:
             raise DatasetError(
-                f"{METADATA_FILE}: variant {v.index} has {ctx.rows_per_variant[v.index]} rows, "
-                f"expected {v.days}"
+                f"{METADATA_FILE}: variant {v.index} has {ctx.rows_per_variant[v.index]} rows, expected {v.days}"
             )
     per_response = ctx.meta["counts"]["per_response"]
     for response, c in per_response.items():
         got = sum(v.days for v in ctx.variants if v.response == response)
         if got != c["transitions"]:
-            raise DatasetError(
-                f"{METADATA_FILE}: {response} has {got} transitions, counts say {c['transitions']}"
-            )
+            raise DatasetError(f"{METADATA_FILE}: {response} has {got} transitions, counts say {c['transitions']}")
