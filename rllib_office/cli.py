@@ -138,6 +138,26 @@ def train(
     typer.echo(f"tables and summary in {out}")
 
 
+@bench_app.command("learner")
+@user_errors
+def bench_learner_cmd(
+    seconds: float = typer.Option(20.0, min=1.0, help="Timed seconds per measurement."),
+    dataset: str | None = typer.Option(None, help="Dataset folder for the offline rate (default: a smoke one)."),
+    as_json: bool = typer.Option(False, "--json"),
+) -> None:
+    """RLlib SAC updates/s (online and offline) against a plain-torch SAC update, same networks."""
+    from rllib_office.orchestration.bench_learner import bench_learner
+
+    r = bench_learner(seconds, dataset)
+    if as_json:
+        typer.echo(json.dumps(r.as_dict()))
+        return
+    typer.echo(f"batch {r.batch_size}, torch threads {r.torch_threads}")
+    typer.echo(f"RLlib SAC online  {r.rllib_updates_per_s:7.1f} updates/s  ratio {r.ratio:.2f}")
+    typer.echo(f"RLlib SAC offline {r.rllib_offline_updates_per_s:7.1f} updates/s  ratio {r.offline_ratio:.2f}")
+    typer.echo(f"plain torch SAC   {r.torch_updates_per_s:7.1f} updates/s")
+
+
 @bench_app.command("env")
 @user_errors
 def bench_env_cmd(
@@ -149,9 +169,7 @@ def bench_env_cmd(
 
     results = [bench_env(name, days) for name in ("paper", "officelearn-2021")]
     if as_json:
-        typer.echo(
-            json.dumps({r.scenario: {"people": r.people, "days_per_s": r.days_per_s} for r in results})
-        )
+        typer.echo(json.dumps({r.scenario: {"people": r.people, "days_per_s": r.days_per_s} for r in results}))
         return
     for r in results:
         typer.echo(f"{r.scenario:<18} {r.people:>4} people  {r.days_per_s:>10,.0f} days/s  ({r.days} days)")

@@ -120,8 +120,7 @@ def _continuous(office: Office, settings: OracleSettings) -> tuple[np.ndarray, f
         bests.append(best_cost)
     half = bests[max(len(bests) // 2 - 1, 0)]
     info = {
-        "method": f"bounded Powell, {len(starts)} starts (TOU, flat, {len(starts) - 2} random; seed "
-        f"{settings.seed})",
+        "method": f"bounded Powell, {len(starts)} starts (TOU, flat, {len(starts) - 2} random; seed {settings.seed})",
         "evaluations": evals,
         "best_with_half_the_starts_usd_per_day": half,
         "improvement_from_second_half_usd_per_day": half - best_cost,

@@ -66,8 +66,7 @@ class CurtailShiftParams(_Frozen):
         total = self.fixed + self.curtail + self.shift
         if not math.isclose(total, 1.0, abs_tol=1e-9):
             raise ValueError(
-                f"fixed + curtail + shift must be 1 (got {self.fixed} + {self.curtail} + "
-                f"{self.shift} = {total:g})"
+                f"fixed + curtail + shift must be 1 (got {self.fixed} + {self.curtail} + {self.shift} = {total:g})"
             )
         return self
 
@@ -158,8 +157,7 @@ class Scenario(_Frozen):
     def _floor_below_ceiling(self) -> Scenario:
         if self.floor_fraction >= self.ceiling_fraction:
             raise ValueError(
-                f"floor_fraction ({self.floor_fraction}) must be below ceiling_fraction "
-                f"({self.ceiling_fraction})"
+                f"floor_fraction ({self.floor_fraction}) must be below ceiling_fraction ({self.ceiling_fraction})"
             )
         return self
 
@@ -217,8 +215,7 @@ def _apply_overrides(data: dict[str, Any], overrides: dict[str, Any], source: st
         if not isinstance(params, dict) or "multiplier" not in params:
             with_m = [n for n, p in data.get("responses", {}).items() if "multiplier" in (p or {})]
             raise ConfigError(
-                f"{source}: multiplier: response {active!r} has no multiplier; "
-                f"models with one: {', '.join(with_m)}"
+                f"{source}: multiplier: response {active!r} has no multiplier; models with one: {', '.join(with_m)}"
             )
         data["responses"] = {**data["responses"], active: {**params, "multiplier": overrides["multiplier"]}}
 
@@ -234,8 +231,7 @@ def load_scenario(scenario: str | Path | Scenario = "paper", **overrides: Any) -
             path = SCENARIO_DIR / f"{scenario}.yaml"
             if not path.exists():
                 raise ConfigError(
-                    f"scenario: unknown scenario {str(scenario)!r}; "
-                    f"available: {', '.join(available_scenarios())}"
+                    f"scenario: unknown scenario {str(scenario)!r}; available: {', '.join(available_scenarios())}"
                 )
         elif not path.exists():
             raise ConfigError(f"scenario: file {str(path)!r} does not exist")
