@@ -59,9 +59,14 @@ def baselines(
 
 @app.command()
 @user_errors
-def quickstart() -> None:
-    """The README's main job: the baselines of both shipped scenarios (grows into the end-to-end run)."""
-    baselines(scenario=["paper", "officelearn-2021"], as_json=False)
+def quickstart(
+    out: Path = typer.Option(Path("results/quickstart"), "--out", "-o", help="Where every step writes."),
+    num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
+) -> None:
+    """The README's main job: baselines, a dataset, pretraining, Online vs Offline-Online SAC, a plot."""
+    from rllib_office.orchestration.quickstart import run_quickstart
+
+    run_quickstart(out, num_cpus)
 
 
 # -- dataset commands (rllib_office.data) ---------------------------------------------------------

@@ -20,10 +20,11 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import pyarrow as pa
 
 import rllib_office
 from rllib_office.data.errors import DatasetError
-from rllib_office.data.schema import METADATA_FILE, RLLIB_READ, SCHEMA_VERSION
+from rllib_office.data.schema import METADATA_FILE, RLLIB_READ, SCHEMA_VERSION, arrow_schema
 from rllib_office.paths import PACKAGE_DIR
 
 # Keys that describe the run that made the dataset, not the dataset: left out of content_sha256.
@@ -125,6 +126,11 @@ def read_metadata(folder: str | Path) -> dict[str, Any]:
             f"{path}: schema_version {meta['schema_version']!r}; this code reads version {SCHEMA_VERSION}"
         )
     return meta
+
+
+def dataset_schema(meta: dict[str, Any]) -> pa.Schema:
+    """The Arrow schema a dataset's files were written in (its randomized parameters named)."""
+    return arrow_schema(list(meta["config"]["randomize"]))
 
 
 def dataset_spaces(folder: str | Path) -> tuple[gym.spaces.Box, gym.spaces.Box]:

@@ -18,7 +18,7 @@ import numpy as np
 import pyarrow as pa
 
 from rllib_office.data.errors import DatasetError
-from rllib_office.data.metadata import content_sha256, read_metadata, space_from_dict
+from rllib_office.data.metadata import content_sha256, dataset_schema, read_metadata, space_from_dict
 from rllib_office.data.plan import Variant
 from rllib_office.data.reading import read_table, vectors
 from rllib_office.data.schema import (
@@ -33,7 +33,6 @@ from rllib_office.data.schema import (
     TERMINATEDS,
     TRUNCATEDS,
     VARIANT,
-    arrow_schema,
 )
 from rllib_office.data.transitions import variant_days
 from rllib_office.data.writer import file_sha256
@@ -87,7 +86,7 @@ class _Context:
         self.variants = [Variant.from_dict(v) for v in meta["variants"]]
         self.response_names = list(meta["response_names"])
         self.params = list(meta["config"]["randomize"])
-        self.schema = arrow_schema(self.params)
+        self.schema = dataset_schema(meta)
         if {f.name: str(f.type) for f in self.schema} != meta["columns"]:
             raise DatasetError(f"{METADATA_FILE}: its columns are not this code's schema {meta['schema_version']}")
         self.obs_space = space_from_dict(meta["observation_space"])

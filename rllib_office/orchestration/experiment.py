@@ -64,10 +64,10 @@ class PretrainSchedule(_Frozen):
         return Path(self.dataset).expanduser().resolve()
 
     def dataset_rows(self) -> int:
-        import pyarrow.parquet as pq
+        """Transitions in the dataset, as its metadata.json counts them."""
+        from rllib_office.data.metadata import read_metadata
 
-        files = sorted(self.dataset_path().rglob("*.parquet"))
-        return sum(pq.read_metadata(f).num_rows for f in files)
+        return sum(f["rows"] for f in read_metadata(self.dataset_path())["files"])
 
     def iterations(self, batch_size: int) -> int:
         return max(1, math.ceil(self.epochs * self.dataset_rows() / (self.updates_per_iteration * batch_size)))
@@ -118,12 +118,15 @@ class Experiment(_Frozen):
     def check_paths(self) -> None:
         """Files the run reads must exist now, not deep inside a Ray worker later."""
         if self.pretrain is not None:
+            from rllib_office.data.metadata import read_metadata
+
             path = self.pretrain.dataset_path()
-            if not path.exists() or not any(path.rglob("*.parquet")):
-                make = f"rllib-office dataset generate tune_configs/datasets/NAME.yaml --out {self.pretrain.dataset}"
+            if not (path / "metadata.json").exists():
+                make = f"rllib-office dataset generate NAME --out {self.pretrain.dataset}"
                 raise ConfigError(
                     f"experiment {self.name!r}: pretrain.dataset: {str(path)!r} holds no dataset; make it with `{make}`"
                 )
+            read_metadata(path)  # a dataset this code can read
         if self.init_from is not None:
             from rllib_office.orchestration.runs import final_checkpoint
 

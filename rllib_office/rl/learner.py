@@ -15,6 +15,8 @@ from ray.rllib.core.learner.learner import Learner
 from ray.rllib.core.rl_module.apis import TargetNetworkAPI
 from ray.rllib.utils.annotations import override
 
+LOG_ALPHA = "log_alpha"  # key of the temperature in the learner's state
+
 
 class OfficeSACTorchLearner(SACTorchLearner):
     """SACTorchLearner whose target networks follow every gradient step."""
@@ -48,6 +50,28 @@ class OfficeSACTorchLearner(SACTorchLearner):
             for main, target, tau in self._polyak:  # target <- tau main + (1 - tau) target
                 torch._foreach_lerp_(target, main, tau)
         return out
+
+    @override(SACTorchLearner)
+    def get_state(self, *args: Any, **kwargs: Any) -> dict[str, Any]:
+        # RLlib 2.60 keeps SAC's temperature out of the learner's state: a restored run would
+        # restart alpha from `initial_alpha`. The suite checkpoints it (the old stack did too:
+        # log_alpha was a model parameter there).
+        state = super().get_state(*args, **kwargs)
+        state[LOG_ALPHA] = {mid: float(v.detach().cpu().item()) for mid, v in self.curr_log_alpha.items()}
+        return state
+
+    @override(SACTorchLearner)
+    def set_state(self, state: dict[str, Any]) -> None:
+        log_alpha = state.pop(LOG_ALPHA, None)
+        super().set_state(state)
+        if log_alpha:
+            self.set_log_alpha(log_alpha)
+
+    def set_log_alpha(self, values: dict[str, float]) -> None:
+        """Set each module's log temperature in place (its optimizer keeps the same tensor)."""
+        with torch.no_grad():
+            for mid, value in values.items():
+                self.curr_log_alpha[mid].fill_(value)
 
     @override(SACTorchLearner)
     def after_gradient_based_update(self, *, timesteps: dict[str, Any]) -> None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import pickle
 from pathlib import Path
 from typing import Any
 
@@ -38,7 +39,7 @@ from ray.rllib.utils.metrics import (
 )
 
 from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
-from rllib_office.rl.learner import OfficeSACTorchLearner
+from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
 from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
 
@@ -63,6 +64,9 @@ class OfficeSACConfig(SACConfig):
         self.eval_every_days = 50
         self.eval_days = 1
         self.initial_weights: str | None = None
+        # Also take SAC's temperature from `initial_weights` (the old RLlib stack, which the paper
+        # used, kept log_alpha in the model, so restoring weights restored it).
+        self.initial_alpha_from_weights = True
         self.adam_betas = (0.9, 0.999)
         # The env on which the deterministic policy is evaluated (default: the training env).
         self.eval_env_id: str | None = None
@@ -78,6 +82,7 @@ class OfficeSACConfig(SACConfig):
         eval_every_days: int = NotProvided,
         eval_days: int = NotProvided,
         initial_weights: str | None = NotProvided,
+        initial_alpha_from_weights: bool = NotProvided,
         adam_betas: tuple[float, float] = NotProvided,
         eval_env_id: str = NotProvided,
         eval_env_config: dict[str, Any] = NotProvided,
@@ -91,6 +96,7 @@ class OfficeSACConfig(SACConfig):
             "eval_every_days": eval_every_days,
             "eval_days": eval_days,
             "initial_weights": initial_weights,
+            "initial_alpha_from_weights": initial_alpha_from_weights,
             "adam_betas": adam_betas,
             "eval_env_id": eval_env_id,
             "eval_env_config": eval_env_config,
@@ -153,10 +159,16 @@ class OfficeSAC(SAC):
 
     # -- weights -----------------------------------------------------------------------------
     def load_module_weights(self, checkpoint: str | Path) -> None:
-        """Module weights (not optimizer, not alpha) from an algorithm checkpoint or its module dir."""
+        """The RLModule's weights from an algorithm checkpoint (optimizers start fresh), and the
+        temperature too when `initial_alpha_from_weights`; the env runners get the weights."""
         path = Path(checkpoint)
-        module_dir = path / MODULE_COMPONENT if (path / MODULE_COMPONENT).exists() else path
-        self.restore_from_path(module_dir, component=MODULE_COMPONENT)
+        self.restore_from_path(path / MODULE_COMPONENT, component=MODULE_COMPONENT)
+        learner_state = path / COMPONENT_LEARNER_GROUP / COMPONENT_LEARNER / "state.pkl"
+        if self.config.initial_alpha_from_weights and learner_state.exists():
+            with learner_state.open("rb") as f:
+                log_alpha = pickle.load(f).get(LOG_ALPHA)
+            if log_alpha:
+                self.learner_group._learner.set_log_alpha(log_alpha)
 
     @property
     def module(self) -> SACMLPTorchRLModule:
