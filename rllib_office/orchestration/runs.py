@@ -24,7 +24,10 @@ SUMMARY = "summary.json"
 
 
 def final_checkpoint(run_dir: Path, field: str = "run") -> Path:
-    """The last checkpoint of a finished run folder (named in its summary.json)."""
+    """The last checkpoint of a finished run folder (named in its summary.json), or `run_dir`
+    itself when it is an algorithm checkpoint (the pretraining ablation picks one of several)."""
+    if (run_dir / "rllib_checkpoint.json").exists():
+        return run_dir
     summary = run_dir / SUMMARY
     if not summary.exists():
         raise ConfigError(f"{field}: {str(run_dir)!r} is not a finished run (no {SUMMARY}); train it first")
@@ -125,8 +128,8 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
     summary = summarize(exp, out, counts, wall_time_s=wall)
     summary.update({"checkpoint": str(ckpt), "checkpoints": checkpoints, "tune_experiment": str(path)})
-    if exp.init_from:  # the pretraining's simulated days are this controller's too
-        pre = json.loads((Path(exp.init_from) / SUMMARY).read_text())["simulated_days"]
+    if exp.init_from:  # the pretraining's simulated days (up to its checkpoint) are this controller's too
+        pre = json.loads((Path(init) / COUNTS_FILE).read_text())[SIMULATED_DAYS]
         summary["simulated_days_pretraining"] = pre
         summary["simulated_days"] += pre
     (out / SUMMARY).write_text(json.dumps(summary, indent=2))
