@@ -17,6 +17,7 @@ if ENV_ID not in gym.registry:
     gym.register(id=ENV_ID, entry_point="rllib_office.sim.env:OfficeEnv")
 
 from rllib_office import noise  # noqa: E402
+from rllib_office.rl import behaviour as _sac_behaviour  # noqa: E402, F401  (registers `sac`)
 from rllib_office.rl.registration import register as _register_with_rllib  # noqa: E402
 
 _register_with_rllib()

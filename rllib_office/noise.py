@@ -60,3 +60,5 @@ def install() -> None:
         if _FILTER not in handler.filters:
             handler.addFilter(_FILTER)
     warnings.filterwarnings("ignore", message=r".*RLModule\(config=")
+    # RLlib re-registers its own env wrapper id with gymnasium in every env runner it builds.
+    warnings.filterwarnings("ignore", message=r".*Overriding environment rllib-single-agent-env")

@@ -55,7 +55,7 @@ def test_shares_round_to_the_exact_total():
 @pytest.mark.parametrize(
     "overrides, message",
     [
-        ({"behaviour": "sac"}, "behaviour 'sac' arrives with the SAC issue"),
+        ({"behaviour": "nope"}, "unknown behaviour 'nope'"),
         ({"behaviour": "nope"}, "unknown behaviour 'nope'; available: random"),
         ({"behaviour": {"name": "random", "options": {"x": 1}}}, "takes no options"),
         ({"rows_per_file": 0}, "rows_per_file"),

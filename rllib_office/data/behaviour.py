@@ -4,8 +4,8 @@ A behaviour is a function of one environment variant that returns the actions of
 `(days, 10)` float32 in the action space. It never computes rewards: the generator passes the
 actions through `Office.evaluate` (the one place rewards are computed), so every behaviour's
 rewards are the environment's by construction. Behaviours live in a small name -> function
-registry; `random` ships here, and other packages add theirs with `register_behaviour` (the SAC
-issue adds `sac`: the actions of a SAC run training in the variant, in the order it took them).
+registry; `random` ships here, and other packages add theirs with `register_behaviour`
+(`rllib_office.rl.behaviour` adds `sac`: the actions of a SAC run training in the variant).
 
 The function runs inside a Ray task, so it must be importable (a module-level function) for Ray
 to ship it to the workers.
@@ -38,8 +38,6 @@ class BehaviourContext:
 BehaviourFn = Callable[[BehaviourContext], np.ndarray]
 
 _REGISTRY: dict[str, tuple[BehaviourFn, type[BaseModel] | None]] = {}
-# Names that are promised but not yet registered, with where they come from.
-_PLANNED = {"sac": "arrives with the SAC issue (it registers it with register_behaviour)"}
 
 
 def register_behaviour(
@@ -64,8 +62,6 @@ def get_behaviour(name: str) -> BehaviourFn:
     if name in _REGISTRY:
         return _REGISTRY[name][0]
     available = ", ".join(available_behaviours())
-    if name in _PLANNED:
-        raise ValueError(f"behaviour {name!r} {_PLANNED[name]}; available now: {available}")
     raise ValueError(f"unknown behaviour {name!r}; available: {available}")
 
 

@@ -12,7 +12,6 @@ import math
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
 from pydantic import (
     BaseModel,
     ConfigDict,
@@ -23,6 +22,7 @@ from pydantic import (
     model_validator,
 )
 
+from rllib_office.config_files import read_config
 from rllib_office.data.behaviour import check_options, get_behaviour
 from rllib_office.data.schema import Format
 from rllib_office.errors import ConfigError, format_validation_error
@@ -164,12 +164,7 @@ def load_dataset_config(config: str | Path | DatasetConfig, **overrides: Any) ->
                 raise ConfigError(f"dataset config: unknown name {str(config)!r}; available: {shipped}")
         elif not path.exists():
             raise ConfigError(f"dataset config: file {str(path)!r} does not exist")
-        try:
-            data = yaml.safe_load(path.read_text())
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
-        if not isinstance(data, dict):
-            raise ConfigError(f"{path}: expected a mapping of dataset config fields")
+        data = read_config(path)
         source = f"dataset config {str(path)!r}"
     unknown = set(overrides) - set(DatasetConfig.model_fields)
     if unknown:

@@ -12,8 +12,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from rllib_office.config_files import deep_merge, read_config
 from rllib_office.errors import ConfigError, format_validation_error
-from rllib_office.orchestration.config_files import deep_merge, read_config
 from rllib_office.sim.scenario import load_scenario
 
 Kind = Literal["online_sac", "pretrain_sac", "offline_online_sac"]

@@ -68,6 +68,12 @@ class TransitionReplayBuffer:
         idx = self._rng.integers(0, self._size, size=n)
         return {k: v[idx] for k, v in self._data.items()}
 
+    def in_order(self) -> dict[str, np.ndarray]:
+        """The stored transitions, oldest first (a copy)."""
+        start = self._next if self._size == self.capacity else 0
+        idx = (start + np.arange(self._size)) % self.capacity
+        return {k: v[idx] for k, v in self._data.items()}
+
     def get_state(self) -> dict[str, Any]:
         return {
             "data": {k: v[: self._size].copy() for k, v in self._data.items()},

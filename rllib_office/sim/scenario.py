@@ -15,9 +15,9 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from rllib_office.config_files import read_config
 from rllib_office.errors import ConfigError, format_validation_error
 from rllib_office.paths import SCENARIO_DIR
 
@@ -191,16 +191,6 @@ def available_scenarios() -> list[str]:
     return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
 
 
-def _read_yaml(path: Path) -> dict[str, Any]:
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping of scenario fields")
-    return data
-
-
 def _apply_overrides(data: dict[str, Any], overrides: dict[str, Any], source: str) -> None:
     allowed = set(Scenario.model_fields) | {"multiplier"}
     for key, value in overrides.items():
@@ -235,7 +225,7 @@ def load_scenario(scenario: str | Path | Scenario = "paper", **overrides: Any) -
                 )
         elif not path.exists():
             raise ConfigError(f"scenario: file {str(path)!r} does not exist")
-        data = _read_yaml(path)
+        data = read_config(path)
         source = f"scenario {data.get('name', path.stem)!r}"
     _apply_overrides(data, overrides, source)
     try:

@@ -21,5 +21,5 @@ variants_per_shard: 32      # 24 shards, one Ray task each
 rows_per_file: 32000        # one file per shard, about 7 MB
 format: parquet             # parquet | json (JSON lines)
 shuffle: true               # interleave each shard's rows across its variants
-behaviour: random           # random (uniform actions); sac arrives with the SAC issue
+behaviour: random           # random (uniform actions) | sac (a SAC run training in each variant)
 seed: 0

@@ -19,5 +19,5 @@ variants_per_shard: 8       # 4 shards, one Ray task each
 rows_per_file: 400          # 2 files per shard
 format: parquet             # parquet | json (JSON lines)
 shuffle: true               # interleave each shard's rows across its variants
-behaviour: random           # random (uniform actions); sac arrives with the SAC issue
+behaviour: random           # random (uniform actions) | sac (a SAC run training in each variant)
 seed: 0

@@ -1,7 +1,8 @@
 """Reading the suite's YAML config files: `extends:` inheritance and `--set a.b=value` overrides.
 
-A smoke config names the full config it shortens (`extends: online_sac.yaml`) and restates
-only what differs, so every parameter has one home.
+Every kind of config (scenario, dataset, experiment, sweep) is read here. A smoke config names
+the full config it shortens (`extends: online_sac.yaml`) and restates only what differs, so
+every parameter has one home.
 """
 
 from __future__ import annotations
