@@ -15,7 +15,15 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from rllib_office.config_files import read_config
 from rllib_office.errors import ConfigError, format_validation_error
@@ -98,12 +106,6 @@ def _readonly(values: list[float]) -> np.ndarray:
     return a
 
 
-def _ten(v: list[float], what: str) -> list[float]:
-    if len(v) != HOURS:
-        raise ValueError(f"{what} needs {HOURS} hourly values (got {len(v)})")
-    return v
-
-
 class Scenario(_Frozen):
     """One office: who works there, what they pay, how they respond, how the controller is scored."""
 
@@ -130,20 +132,13 @@ class Scenario(_Frozen):
     observation: tuple[ObservationPart, ...] = ("price",)
     episode_days: int = Field(ge=1)
 
-    @field_validator("baseline_wh")
+    @field_validator("baseline_wh", "tariff_usd_per_kwh")
     @classmethod
-    def _baseline(cls, v: list[float]) -> list[float]:
-        _ten(v, "baseline_wh")
+    def _hourly_positive(cls, v: list[float], info: ValidationInfo) -> list[float]:
+        if len(v) != HOURS:
+            raise ValueError(f"{info.field_name} needs {HOURS} hourly values (got {len(v)})")
         if not all(math.isfinite(x) and x > 0 for x in v):
-            raise ValueError("baseline_wh values must be finite and > 0")
-        return v
-
-    @field_validator("tariff_usd_per_kwh")
-    @classmethod
-    def _tariff(cls, v: list[float]) -> list[float]:
-        _ten(v, "tariff_usd_per_kwh")
-        if not all(math.isfinite(x) and x > 0 for x in v):
-            raise ValueError("tariff_usd_per_kwh values must be finite and > 0")
+            raise ValueError(f"{info.field_name} values must be finite and > 0")
         return v
 
     @field_validator("observation")
