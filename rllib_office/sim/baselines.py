@@ -23,9 +23,14 @@ from rllib_office.sim.responses import ORDER_ONLY
 from rllib_office.sim.scenario import HOURS, Scenario
 
 
+def tou_action(scenario: Scenario) -> np.ndarray:
+    """TOU passes the grid price on as the signal: action a = g (clipped to the action range)."""
+    return np.clip(scenario.tariff, -1.0, 1.0)
+
+
 def tou_points(scenario: Scenario) -> np.ndarray:
-    """TOU passes the grid price on as the signal: action a = g, points p = points_max/2 (g + 1)."""
-    return scenario.points_max / 2.0 * (np.clip(scenario.tariff, -1.0, 1.0) + 1.0)
+    """TOU's points p = points_max/2 (a + 1) with a = g."""
+    return scenario.points_max / 2.0 * (tou_action(scenario) + 1.0)
 
 
 @dataclass(frozen=True)

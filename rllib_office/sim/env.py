@@ -9,7 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from rllib_office.errors import ConfigError
-from rllib_office.sim.office import Office
+from rllib_office.sim.office import DayOutcome, Office
 from rllib_office.sim.scenario import HOURS, Scenario, load_scenario
 
 ENV_ID = "rllib_office/OfficeLearn-v0"
@@ -92,11 +92,15 @@ class OfficeEnv(gym.Env):
         self._prev_demand = np.ones(HOURS)
         return self._get_obs(), {}
 
+    def _day_outcome(self, points: np.ndarray) -> DayOutcome:
+        """The day's outcome for points (1, 10): the simulator's (the planning env predicts it)."""
+        return self.office.evaluate(points)
+
     def step(self, action: np.ndarray):
         a = np.asarray(action)
         if a.shape != (HOURS,):
             raise ConfigError(f"action: expected shape ({HOURS},) (got {a.shape})")
-        out = self.office.evaluate(self.office.points_from_action(a[None, :]))
+        out = self._day_outcome(self.office.points_from_action(a[None, :]))
         demand = out.demand_wh[0]
         info = {
             "points": out.points[0],

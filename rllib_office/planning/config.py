@@ -1,0 +1,65 @@
+"""The planning model's hyperparameters, from `tune_configs/planning/NAME.yaml`, validated once."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from rllib_office.config_files import deep_merge, read_config
+from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.paths import CONFIG_DIR
+
+PLANNING_CONFIG_DIR = CONFIG_DIR / "planning"
+
+
+class PlanningModelConfig(BaseModel):
+    """What the planning model is fit on, its network and its optimizer (experiments.md)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    scenario: str
+    scenario_overrides: dict[str, Any] = Field(default_factory=dict)
+    seed: int
+    data_days: int = Field(ge=2, description="real days it is fit on; the held-out days are among them")
+    heldout_days: int = Field(ge=1)
+    hidden: int = Field(ge=1)
+    layers: int = Field(ge=1)
+    activation: Literal["relu", "tanh", "elu", "silu"]
+    lr: float = Field(gt=0)
+    weight_decay: float = Field(ge=0)
+    max_epochs: int = Field(ge=1)
+    batch_size: int = Field(ge=1)
+    patience_epochs: int = Field(ge=1)
+    test_days: int = Field(ge=1, description="fresh simulator days its error is reported on")
+    torch_threads: int = Field(ge=1, description="threads while fitting (restored after)")
+
+    @model_validator(mode="after")
+    def _split_leaves_training_days(self) -> PlanningModelConfig:
+        if self.heldout_days >= self.data_days:
+            raise ValueError(f"heldout_days ({self.heldout_days}) must be below data_days ({self.data_days})")
+        return self
+
+    @property
+    def fit_days(self) -> int:
+        """Days the weights are fit on (data_days less the held-out ones)."""
+        return self.data_days - self.heldout_days
+
+
+def config_path(name: str | Path) -> Path:
+    """A shipped config name (`planning_model`) or a YAML path."""
+    path = Path(name)
+    if path.suffix in (".yaml", ".yml"):
+        return path
+    return PLANNING_CONFIG_DIR / f"{name}.yaml"
+
+
+def load_planning_config(name: str | Path, overrides: dict[str, Any] | None = None) -> PlanningModelConfig:
+    """A validated config from a name or path (with `extends:`) and overrides; one-line errors."""
+    path = config_path(name)
+    data = deep_merge(read_config(path), overrides or {})
+    try:
+        return PlanningModelConfig.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(format_validation_error(f"planning model {path.stem!r}", exc)) from None
