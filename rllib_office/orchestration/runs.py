@@ -15,7 +15,7 @@ import json
 import shutil
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.experiment import Experiment
@@ -48,6 +48,7 @@ def progress_callback(total: int, unit: str, key: str):
     class ProgressCallback(Callback):
         def __init__(self) -> None:
             self.bar = None
+            self.done: dict[str, int] = {}  # trial id -> its count (a sweep runs several trials)
 
         def __getstate__(self) -> dict:
             return {**self.__dict__, "bar": None}
@@ -57,8 +58,8 @@ def progress_callback(total: int, unit: str, key: str):
                 from tqdm import tqdm
 
                 self.bar = tqdm(total=total, unit=unit, dynamic_ncols=True, smoothing=0.1)
-            done = int(result.get(key, 0))
-            self.bar.update(max(0, done - self.bar.n))
+            self.done[trial.trial_id] = int(result.get(key, 0))
+            self.bar.update(max(0, sum(self.done.values()) - self.bar.n))
             cost = result.get("eval_cost_usd_per_day")
             if cost is not None and cost == cost:  # NaN: no evaluation this iteration
                 self.bar.set_postfix(eval_usd_per_day=f"{cost:.2f}")
@@ -76,8 +77,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
 
     from rllib_office.orchestration.algo_config import algorithm_config
     from rllib_office.orchestration.ray_setup import init_ray
-    from rllib_office.orchestration.scores import summarize
-    from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, EVALS_FILE, REAL_DAYS, SIMULATED_DAYS, OfficeSAC
+    from rllib_office.rl.sac import OfficeSAC
 
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -88,16 +88,8 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
 
     init = str(final_checkpoint(Path(exp.init_from), "init_from")) if exp.init_from else None
     config = algorithm_config(exp, init_weights=init)
-    if exp.online is not None:
-        stop, total, key, unit = {REAL_DAYS: exp.online.real_days}, exp.online.real_days, REAL_DAYS, "day"
-        every = exp.online.checkpoint_every_iterations
-    else:
-        p = exp.pretrain
-        iterations = p.iterations(exp.sac.batch_size)
-        total = iterations * p.updates_per_iteration * exp.sac.batch_size
-        stop, key, unit = {"training_iteration": iterations}, SIMULATED_DAYS, "row"
-        per_epoch = p.dataset_rows() / (p.updates_per_iteration * exp.sac.batch_size)
-        every = max(1, round(p.checkpoint_every_epochs * per_epoch))
+    s = schedule(exp)
+    stop, total, key, unit, every = {s.key: s.stop_at}, s.total, s.progress_key, s.unit, s.checkpoint_every
 
     init_ray(num_cpus=num_cpus)
     storage = out / "tune"
@@ -121,16 +113,52 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     if result.error:
         raise result.error
     ckpt = Path(result.checkpoint.path)
+    wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
+    checkpoints = sorted(str(Path(c.path)) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
+    return finish_run(exp, out, ckpt, wall, {"checkpoints": checkpoints, "tune_experiment": str(path)})
+
+
+def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra: dict | None = None) -> dict:
+    """Copy the tables of a run's final checkpoint into `out` and write its summary.json there
+    (a sweep calls it for each trial's folder)."""
+    from rllib_office.orchestration.scores import summarize
+    from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, EVALS_FILE, SIMULATED_DAYS
+
     for name in (DAYS_FILE, EVALS_FILE):
         shutil.copyfile(ckpt / name, out / name)
     counts = json.loads((ckpt / COUNTS_FILE).read_text())
-    checkpoints = sorted(str(Path(c.path)) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
-    wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
-    summary = summarize(exp, out, counts, wall_time_s=wall)
-    summary.update({"checkpoint": str(ckpt), "checkpoints": checkpoints, "tune_experiment": str(path)})
+    summary = summarize(exp, out, counts, wall_time_s=wall_time_s)
+    summary.update({"checkpoint": str(ckpt), **(extra or {})})
     if exp.init_from:  # the pretraining's simulated days (up to its checkpoint) are this controller's too
-        pre = json.loads((Path(init) / COUNTS_FILE).read_text())[SIMULATED_DAYS]
+        init = final_checkpoint(Path(exp.init_from), "init_from")
+        pre = json.loads((init / COUNTS_FILE).read_text())[SIMULATED_DAYS]
         summary["simulated_days_pretraining"] = pre
         summary["simulated_days"] += pre
     (out / SUMMARY).write_text(json.dumps(summary, indent=2))
     return summary
+
+
+class Schedule(NamedTuple):
+    """When a run stops, what its progress bar counts, how often it checkpoints (iterations)."""
+
+    key: str
+    stop_at: int
+    progress_key: str
+    total: int
+    unit: str
+    checkpoint_every: int
+
+
+def schedule(exp: Experiment) -> Schedule:
+    """Online runs stop at their real days; pretraining after its epochs' iterations."""
+    from rllib_office.rl.sac import REAL_DAYS, SIMULATED_DAYS
+
+    if exp.online is not None:
+        o = exp.online
+        return Schedule(REAL_DAYS, o.real_days, REAL_DAYS, o.real_days, "day", o.checkpoint_every_iterations)
+    p = exp.pretrain
+    iterations = p.iterations(exp.sac.batch_size)
+    total = iterations * p.updates_per_iteration * exp.sac.batch_size
+    per_epoch = p.dataset_rows() / (p.updates_per_iteration * exp.sac.batch_size)
+    every = max(1, round(p.checkpoint_every_epochs * per_epoch))
+    return Schedule("training_iteration", iterations, SIMULATED_DAYS, total, "row", every)

@@ -1,0 +1,254 @@
+"""The sweep config: which experiments a Ray Tune experiment runs, over which grid, with what.
+
+A sweep YAML (`tune_configs/sweeps/`) names experiment YAMLs and a grid (or samples) over any
+experiment field, written as a dotted path (`seed`, `sac.actor_lr`, `online.real_days`). Every
+combination is validated here, before Ray starts, by building the Experiment it would run: a
+typo in a field, a value out of range or a missing experiment file fails in one line that names
+the sweep's field. Trials that need a pretrained checkpoint (their experiment has `init_from`)
+get it from the sweep's `pretrain` stage, which is a finished run folder or is trained first.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from rllib_office.config_files import deep_merge, read_config
+from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.orchestration.experiment import Experiment
+from rllib_office.paths import CONFIG_DIR
+
+EXPERIMENT_DIR = CONFIG_DIR / "experiments"
+SWEEP_DIR = CONFIG_DIR / "sweeps"
+SEED = "seed"
+PRETRAIN_CHECKPOINT = "pretrain_checkpoint"  # the trial parameter naming the checkpoint fine-tuned
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class ExperimentRef(_Frozen):
+    """One experiment of the sweep: a YAML in tune_configs/experiments/ (by name) or a path."""
+
+    config: str
+    label: str | None = Field(None, description="the name in plots and tables (default: the experiment's name)")
+
+
+class Domain(_Frozen):
+    """A sampled dimension (Tune's search space): exactly one of the four."""
+
+    uniform: tuple[float, float] | None = None
+    loguniform: tuple[float, float] | None = None
+    randint: tuple[int, int] | None = None
+    choice: list[Any] | None = None
+
+    @model_validator(mode="after")
+    def _one(self) -> Domain:
+        given = [k for k in ("uniform", "loguniform", "randint", "choice") if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError("give exactly one of uniform, loguniform, randint, choice")
+        return self
+
+    def representatives(self) -> list[Any]:
+        """Values that bound the domain: validating them validates every sample."""
+        if self.choice is not None:
+            return list(self.choice)
+        low, high = self.uniform or self.loguniform or self.randint
+        return [low, high - 1] if self.randint else [low, high]
+
+    def tune_domain(self) -> Any:
+        from ray import tune
+
+        if self.choice is not None:
+            return tune.choice(self.choice)
+        if self.uniform is not None:
+            return tune.uniform(*self.uniform)
+        if self.loguniform is not None:
+            return tune.loguniform(*self.loguniform)
+        return tune.randint(*self.randint)
+
+
+class PretrainStage(_Frozen):
+    """The checkpoint(s) that trials with `init_from` fine-tune.
+
+    `run` names a pretrain run folder: used as it is when finished, else `experiment` is trained
+    into it first (resuming an interrupted one). Without `run`, it is trained into the sweep's
+    folder (`OUT/pretrain`). `checkpoints`: `final`, or N checkpoints evenly spaced along the
+    pretraining (the last included), each a dimension of the grid (the ablation).
+    """
+
+    experiment: str
+    run: str | None = None
+    overrides: dict[str, Any] = Field(default_factory=dict)
+    checkpoints: Literal["final"] | int = "final"
+
+    @model_validator(mode="after")
+    def _positive(self) -> PretrainStage:
+        if self.checkpoints != "final" and self.checkpoints < 1:
+            raise ValueError("checkpoints: `final` or a number >= 1")
+        return self
+
+
+class Resources(_Frozen):
+    cpu: float = Field(1.0, gt=0)
+    gpu: float = Field(0.0, ge=0)
+
+
+class Sweep(_Frozen):
+    """A Ray Tune experiment of many trials: experiments x grid x samples (x pretrain checkpoints)."""
+
+    name: str
+    description: str = ""
+    experiments: list[str | ExperimentRef] = Field(min_length=1)
+    overrides: dict[str, Any] = Field(default_factory=dict, description="applied to every experiment")
+    grid: dict[str, list[Any]] = Field(default_factory=dict, description="dotted field -> values (all combinations)")
+    sample: dict[str, Domain] = Field(default_factory=dict, description="dotted field -> a domain (num_samples draws)")
+    num_samples: int = Field(1, ge=1)
+    pretrain: PretrainStage | None = None
+    max_concurrent_trials: int = Field(ge=1)
+    resources_per_trial: Resources = Resources()
+    paper: str = Field("main", description="the section of tune_configs/paper_reported.yaml the report sets beside")
+
+    @model_validator(mode="after")
+    def _dimensions(self) -> Sweep:
+        for key, values in self.grid.items():
+            if not values:
+                raise ValueError(f"grid.{key}: give at least one value")
+        both = set(self.grid) & set(self.sample)
+        if both:
+            raise ValueError(f"{sorted(both)[0]}: in both grid and sample")
+        return self
+
+    def refs(self) -> list[ExperimentRef]:
+        return [ExperimentRef(config=e) if isinstance(e, str) else e for e in self.experiments]
+
+
+def nested(dotted: dict[str, Any]) -> dict[str, Any]:
+    """`{"sac.actor_lr": 1e-4}` -> `{"sac": {"actor_lr": 1e-4}}`."""
+    out: dict[str, Any] = {}
+    for key, value in dotted.items():
+        node = out
+        parts = key.split(".")
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+        node[parts[-1]] = value
+    return out
+
+
+def experiment_path(config: str, base: Path = EXPERIMENT_DIR) -> Path:
+    """A name (`online_sac`) in tune_configs/experiments/, or a YAML path (relative to `base`)."""
+    if config.endswith((".yaml", ".yml")):
+        return (base / config).resolve()
+    return EXPERIMENT_DIR / f"{config}.yaml"
+
+
+class ResolvedSweep(BaseModel):
+    """A validated sweep with its experiments read: what `run_sweep` needs, as plain data."""
+
+    model_config = ConfigDict(frozen=True)
+
+    sweep: Sweep
+    source: str
+    experiments: dict[str, dict[str, Any]]  # experiment name -> its config (overrides applied)
+    labels: dict[str, str]  # experiment name -> label
+    needs_init: dict[str, bool]  # experiment name -> fine-tunes the pretrain checkpoint
+    pretrain: dict[str, Any] | None  # the pretrain experiment's config
+    trials: int
+    real_days: int  # over all trials: the progress bar's total
+
+    def trial_experiment(self, params: dict[str, Any], init_from: str | None) -> Experiment:
+        """The Experiment one trial runs (params: Tune's resolved config of the trial)."""
+        name = params["experiment"]
+        dims = {k: v for k, v in params.items() if k not in ("experiment", PRETRAIN_CHECKPOINT)}
+        data = deep_merge(self.experiments[name], nested(dims))
+        if self.needs_init[name] and init_from is not None:
+            data["init_from"] = init_from
+        return Experiment.model_validate(data)
+
+
+def _validate(source: str, where: str, data: dict[str, Any]) -> Experiment:
+    try:
+        return Experiment.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(format_validation_error(f"{source}: {where}", exc)) from None
+
+
+def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> ResolvedSweep:
+    """A validated sweep from a YAML (a name in tune_configs/sweeps/ or a path) and overrides."""
+    path = Path(path)
+    if not path.suffix and not path.exists():
+        path = SWEEP_DIR / f"{path}.yaml"
+    data = read_config(path)
+    if overrides:
+        data = deep_merge(data, overrides)
+    source = f"sweep {data.get('name', path.stem)!r}"
+    try:
+        sweep = Sweep.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(format_validation_error(source, exc)) from None
+
+    experiments: dict[str, dict[str, Any]] = {}
+    labels: dict[str, str] = {}
+    needs_init: dict[str, bool] = {}
+    for i, ref in enumerate(sweep.refs()):
+        file = experiment_path(ref.config, path.parent)
+        if not file.exists():
+            raise ConfigError(f"{source}: experiments[{i}]: experiment config {ref.config!r}: {str(file)!r} is missing")
+        exp_data = deep_merge(read_config(file), sweep.overrides)
+        exp = _validate(source, f"experiments[{i}] ({file.name})", exp_data)
+        if exp.name in experiments:
+            raise ConfigError(f"{source}: experiments[{i}]: experiment {exp.name!r} is listed twice")
+        experiments[exp.name] = exp_data
+        labels[exp.name] = ref.label or exp.name
+        needs_init[exp.name] = exp.init_from is not None
+        if sweep.pretrain is None:
+            exp.check_paths()
+
+    pretrain = None
+    if sweep.pretrain is not None:
+        p = sweep.pretrain
+        file = experiment_path(p.experiment, path.parent)
+        if not file.exists():
+            raise ConfigError(f"{source}: pretrain.experiment: {p.experiment!r}: {str(file)!r} is missing")
+        pretrain = deep_merge(read_config(file), p.overrides)
+        pre = _validate(source, "pretrain.experiment", pretrain)
+        if pre.pretrain is None:
+            raise ConfigError(f"{source}: pretrain.experiment: {pre.name!r} is not a pretraining (kind {pre.kind!r})")
+        pre.check_paths()
+        if not any(needs_init.values()):
+            raise ConfigError(f"{source}: pretrain: no experiment of the sweep takes `init_from`")
+        if p.checkpoints != "final" and p.checkpoints > 1 and not all(needs_init.values()):
+            plain = next(n for n, v in needs_init.items() if not v)
+            raise ConfigError(f"{source}: pretrain.checkpoints: {plain!r} takes no `init_from` to fine-tune")
+
+    # Every combination of grid values and sample bounds must make a valid experiment.
+    dims = {**sweep.grid, **{k: d.representatives() for k, d in sweep.sample.items()}}
+    keys = list(dims)
+    real_days = 0
+    for name, exp_data in experiments.items():
+        for combo in itertools.product(*(dims[k] for k in keys)):
+            values = dict(zip(keys, combo, strict=True))
+            where = "grid/sample " + ", ".join(f"{k}={v!r}" for k, v in values.items())
+            exp = _validate(source, f"{where} of {name!r}", deep_merge(exp_data, nested(values)))
+            in_grid = all(values[k] == dims[k][0] for k in sweep.sample)  # one draw stands for each sample
+            if exp.online is not None and in_grid:
+                real_days += exp.online.real_days
+    n_ckpt = 1 if sweep.pretrain is None or sweep.pretrain.checkpoints == "final" else sweep.pretrain.checkpoints
+    grid_size = math.prod(len(v) for v in sweep.grid.values())
+    trials = len(experiments) * grid_size * sweep.num_samples * n_ckpt
+    real_days *= sweep.num_samples * n_ckpt
+    return ResolvedSweep(
+        sweep=sweep,
+        source=str(path.resolve()),
+        experiments=experiments,
+        labels=labels,
+        needs_init=needs_init,
+        pretrain=pretrain,
+        trials=trials,
+        real_days=real_days,
+    )

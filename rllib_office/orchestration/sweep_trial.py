@@ -1,0 +1,77 @@
+"""One trial of a sweep: a Tune Trainable that holds the experiment's RLlib Algorithm.
+
+Tune's param space of a sweep is small (the experiment's name, the grid's values), so trial
+folders and `tune ls` stay readable; the trial builds its Experiment from them and the sweep's
+constant part (`SweepConstants`, passed with `tune.with_parameters`). Holding the Algorithm,
+rather than being it, lets one Tune experiment mix algorithms (SAC, the DAgger variants) and
+stop each trial by its own schedule.
+Checkpoints are the Algorithm's own, so they carry the day and evaluation tables.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict
+from ray import tune
+
+from rllib_office.orchestration.experiment import Experiment
+from rllib_office.orchestration.sweep_config import PRETRAIN_CHECKPOINT, ResolvedSweep
+
+NODE_ID, NODE_IP = "node_id", "node_ip"
+
+
+class SweepConstants(BaseModel):
+    """What every trial of a sweep shares: the validated sweep and the pretrain checkpoints."""
+
+    model_config = ConfigDict(frozen=True)
+
+    resolved: ResolvedSweep
+    checkpoints: dict[str, str] = {}  # checkpoint folder name -> its path
+    final_checkpoint: str | None = None  # the name fine-tuned when the grid has no checkpoint dimension
+
+    def trial_experiment(self, config: dict[str, Any]) -> Experiment:
+        """The Experiment a trial with Tune config `config` runs (the driver calls it too)."""
+        name = config.get(PRETRAIN_CHECKPOINT) or self.final_checkpoint
+        return self.resolved.trial_experiment(config, self.checkpoints[name] if name else None)
+
+
+class SweepTrial(tune.Trainable):
+    """Trains the trial's experiment one Algorithm iteration per step until its schedule ends."""
+
+    def setup(self, config: dict[str, Any], constants: dict[str, Any]) -> None:
+        import ray
+
+        from rllib_office.orchestration.algo_config import algorithm_config
+        from rllib_office.orchestration.ray_setup import quiet_ray
+        from rllib_office.orchestration.runs import final_checkpoint, schedule
+
+        quiet_ray()
+        self.exp = SweepConstants.model_validate(constants).trial_experiment(config)
+        init = str(final_checkpoint(Path(self.exp.init_from), "init_from")) if self.exp.init_from else None
+        self.algo = algorithm_config(self.exp, init_weights=init).build_algo()
+        self.schedule = schedule(self.exp)
+        ctx = ray.get_runtime_context()
+        self.node = {NODE_ID: ctx.get_node_id(), NODE_IP: ray.util.get_node_ip_address()}
+
+    def step(self) -> dict[str, Any]:
+        result = self.algo.train()
+        s = self.schedule
+        reached = (self.iteration + 1 if s.key == "training_iteration" else result.get(s.key, 0)) >= s.stop_at
+        every = s.checkpoint_every
+        return {
+            **result,
+            **self.node,
+            "done": bool(reached),
+            "should_checkpoint": (self.iteration + 1) % every == 0,
+        }
+
+    def save_checkpoint(self, checkpoint_dir: str) -> None:
+        self.algo.save_checkpoint(checkpoint_dir)
+
+    def load_checkpoint(self, checkpoint_dir: str) -> None:
+        self.algo.load_checkpoint(checkpoint_dir)
+
+    def cleanup(self) -> None:
+        self.algo.stop()
