@@ -26,6 +26,7 @@ SUMMARY = "summary.json"
 def final_checkpoint(run_dir: Path, field: str = "run") -> Path:
     """The last checkpoint of a finished run folder (named in its summary.json), or `run_dir`
     itself when it is an algorithm checkpoint (the pretraining ablation picks one of several)."""
+    run_dir = run_dir.resolve()  # Ray's checkpoint reader takes absolute paths only
     if (run_dir / "rllib_checkpoint.json").exists():
         return run_dir
     summary = run_dir / SUMMARY
