@@ -206,6 +206,36 @@ def bench_dataset_cmd(
 # -- end bench dataset ------------------------------------------------------------------------------
 
 
+# -- planning model (rllib_office.planning) ---------------------------------------------------------
+planning_app = typer.Typer(no_args_is_help=True, help="DAgger's planning model: fit it, report its error, save it.")
+app.add_typer(planning_app, name="planning")
+
+
+@planning_app.command("train")
+@user_errors
+def planning_train(
+    config: str = typer.Argument("planning_model", help="A name in tune_configs/planning/ or a YAML path."),
+    out: Path = typer.Option(..., "--out", "-o", help="Folder to save the model in (model.pt, metadata.json)."),
+    set_: list[str] = typer.Option([], "--set", help="Override a field: --set seed=1"),
+    as_json: bool = typer.Option(False, "--json", help="Print the training report as JSON."),
+) -> None:
+    """Fit the planning model on its random target-office days; print its error in Wh and $/day."""
+    from rllib_office.config_files import parse_sets
+    from rllib_office.planning.config import load_planning_config
+    from rllib_office.planning.fit import report_text, train_planning_model
+    from rllib_office.planning.model import METADATA_FILE
+
+    if (out / METADATA_FILE).exists():
+        raise ConfigError(f"--out: {out} already holds a planning model; choose another folder")
+    model = train_planning_model(load_planning_config(config, parse_sets(set_)))
+    model.save(out)
+    typer.echo(json.dumps(model.report, indent=2) if as_json else report_text(model.report))
+    typer.echo(f"saved in {out}")
+
+
+# -- end planning model -----------------------------------------------------------------------------
+
+
 def main() -> None:
     app(prog_name="rllib-office")
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rllib_office.orchestration.experiment import Experiment
+from rllib_office.orchestration.experiment import PLANNING_DATA, Experiment
 from rllib_office.sim.env import ENV_ID, OfficeEnv
 
 
@@ -67,4 +67,13 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
             )
             .reporting(min_sample_timesteps_per_iteration=o.days_per_iteration)
         )
+    if exp.planning is not None:
+        p = exp.planning
+        settings = {
+            "model": exp.planning_model_config().model_dump(mode="json"),
+            "data": PLANNING_DATA[exp.kind],
+            "initial_ratio": p.initial_ratio,
+            "decay": p.decay,
+        }
+        cfg = cfg.training(planning=settings)
     return cfg

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
@@ -16,7 +16,24 @@ from rllib_office.config_files import deep_merge, read_config
 from rllib_office.errors import ConfigError, format_validation_error
 from rllib_office.sim.scenario import load_scenario
 
-Kind = Literal["online_sac", "pretrain_sac", "offline_online_sac"]
+if TYPE_CHECKING:
+    from rllib_office.planning.config import PlanningModelConfig
+
+Kind = Literal[
+    "online_sac", "pretrain_sac", "offline_online_sac", "dagger_sac", "offline_dagger_sac", "two_stage_dagger_sac"
+]
+# The parts each kind needs (and takes: any other part is an error).
+NEEDS: dict[str, tuple[str, ...]] = {
+    "online_sac": ("online",),
+    "pretrain_sac": ("pretrain",),
+    "offline_online_sac": ("online", "init_from"),
+    "dagger_sac": ("online", "planning"),
+    "offline_dagger_sac": ("online", "planning", "init_from"),
+    "two_stage_dagger_sac": ("online", "planning"),
+}
+# Where each DAgger kind's planning model gets its data (rllib_office.rl.mixing): random days
+# first (billed as TOU), or the run's own first real days (2-Stage).
+PLANNING_DATA = {"dagger_sac": "random", "offline_dagger_sac": "random", "two_stage_dagger_sac": "own"}
 
 
 class _Frozen(BaseModel):
@@ -73,6 +90,15 @@ class PretrainSchedule(_Frozen):
         return max(1, math.ceil(self.epochs * self.dataset_rows() / (self.updates_per_iteration * batch_size)))
 
 
+class PlanningSchedule(_Frozen):
+    """DAgger's planning model and its blending schedule (Alg. 1: M_1, beta)."""
+
+    model: str = Field(description="planning model config: a name in tune_configs/planning/ or a YAML path")
+    model_overrides: dict[str, Any] = Field(default_factory=dict, description="fields of that config to override")
+    initial_ratio: float = Field(ge=0, description="M_1: planning days per real day in the first blending iteration")
+    decay: float = Field(gt=0, le=1, description="beta: M_{i+1} = beta M_i")
+
+
 class ScoreParams(_Frozen):
     """How a run's tables become scores (experiments.md, "The scores")."""
 
@@ -93,16 +119,13 @@ class Experiment(_Frozen):
     online: OnlineSchedule | None = None
     pretrain: PretrainSchedule | None = None
     init_from: str | None = None
+    planning: PlanningSchedule | None = None
     score: ScoreParams
 
     @model_validator(mode="after")
     def _parts_match_kind(self) -> Experiment:
-        needs = {
-            "online_sac": ("online",),
-            "pretrain_sac": ("pretrain",),
-            "offline_online_sac": ("online", "init_from"),
-        }[self.kind]
-        for part in ("online", "pretrain", "init_from"):
+        needs = NEEDS[self.kind]
+        for part in ("online", "pretrain", "init_from", "planning"):
             present = getattr(self, part) is not None
             if part in needs and not present:
                 raise ValueError(f"kind {self.kind!r} needs `{part}`")
@@ -114,6 +137,27 @@ class Experiment(_Frozen):
                 f"online.days_per_iteration ({self.online.days_per_iteration})"
             )
         return self
+
+    def planning_model_config(self) -> PlanningModelConfig:
+        """The planning model's validated config, fit on this experiment's office with its seed."""
+        from rllib_office.planning.config import load_planning_config
+
+        p = self.planning
+        target = {"scenario": self.scenario, "scenario_overrides": self.scenario_overrides, "seed": self.seed}
+        return load_planning_config(p.model, {**target, **p.model_overrides})
+
+    def _check_planning(self) -> None:
+        """The planning model's config loads, and its data days fit the run's schedule."""
+        if self.planning is None:
+            return
+        days = self.planning_model_config().data_days
+        o = self.online
+        where = f"experiment {self.name!r}: planning.model_overrides.data_days"
+        if days % o.days_per_iteration:
+            per = o.days_per_iteration
+            raise ConfigError(f"{where}: {days} must be a multiple of online.days_per_iteration ({per})")
+        if days >= o.real_days:
+            raise ConfigError(f"{where}: {days} must be below online.real_days ({o.real_days}), or nothing is blended")
 
     def check_paths(self) -> None:
         """Files the run reads must exist now, not deep inside a Ray worker later."""
@@ -144,5 +188,6 @@ def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -
     except ValidationError as exc:
         raise ConfigError(format_validation_error(source, exc)) from None
     load_scenario(exp.scenario, **exp.scenario_overrides)  # the scenario must load too
+    exp._check_planning()
     exp.check_paths()
     return exp

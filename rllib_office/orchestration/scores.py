@@ -55,6 +55,7 @@ def summarize(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_
         "seed": exp.seed,
         "real_days": int(counts["real_days"]),
         "simulated_days": int(counts["simulated_days"]),
+        "planning_days": int(counts.get("planning_days", 0)),  # DAgger's planning-model days (simulated)
         "window_days": w,
         "tou_usd_per_day": tou,
         "oracle_usd_per_day": oracle,

@@ -5,6 +5,8 @@ runners, stores them as transitions, logs each as a row, and takes `updates_per_
 steps per day in ONE `learner_group.update` call (minibatches of `train_batch_size_per_learner`).
 Offline (an `input_` dataset), it samples `self.offline_data`, as RLlib's CQL does, for
 `offline_updates_per_iteration` steps. `initial_weights` moves a pretrained RLModule in.
+With `planning` set (DAgger SAC), each online iteration also adds the planning-model days of
+`rllib_office.rl.mixing.PlanningMixer` to the same replay buffer and learns from both at once.
 """
 
 from __future__ import annotations
@@ -40,12 +42,17 @@ from ray.rllib.utils.metrics import (
 
 from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
+from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer
 from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
 
 # Result keys of the suite (beside RLlib's): real days deployed and simulated days trained on.
 REAL_DAYS = "real_days"
 SIMULATED_DAYS = "simulated_days"
+PLANNING_DAYS = "planning_days"  # the planning model's days (part of simulated_days)
+PLANNING_RATIO = "planning_ratio"  # M_i of the last blending iteration
+PLANNING_SAMPLING_TIMER = "planning_sampling"
+PLANNING_DIR = "planning_model"  # the planning model inside a checkpoint (PlanningModel.save)
 EVAL_COST = "eval_cost_usd_per_day"
 DEPLOYED_COST = "deployed_cost_usd_per_day"
 OFFICE = "office"  # key of the suite's own state inside the algorithm's checkpointed state
@@ -71,6 +78,8 @@ class OfficeSACConfig(SACConfig):
         # The env on which the deterministic policy is evaluated (default: the training env).
         self.eval_env_id: str | None = None
         self.eval_env_config: dict[str, Any] = {}
+        # DAgger blending (rllib_office.rl.mixing.PlanningMixer's settings); None: plain SAC.
+        self.planning: dict[str, Any] | None = None
 
     @override(SACConfig)
     def training(
@@ -86,6 +95,7 @@ class OfficeSACConfig(SACConfig):
         adam_betas: tuple[float, float] = NotProvided,
         eval_env_id: str = NotProvided,
         eval_env_config: dict[str, Any] = NotProvided,
+        planning: dict[str, Any] | None = NotProvided,
         **kwargs: Any,
     ) -> OfficeSACConfig:
         super().training(**kwargs)
@@ -100,6 +110,7 @@ class OfficeSACConfig(SACConfig):
             "adam_betas": adam_betas,
             "eval_env_id": eval_env_id,
             "eval_env_config": eval_env_config,
+            "planning": planning,
         }
         for key, value in given.items():
             if value is not NotProvided:
@@ -128,6 +139,8 @@ class OfficeSACConfig(SACConfig):
             self._value_error("offline_updates_per_iteration must be >= 1")
         if self.eval_every_days < 1 or self.eval_days < 1:
             self._value_error("eval_every_days and eval_days must be >= 1")
+        if self.planning is not None and self.planning.get("data") not in DATA_SOURCES:
+            self._value_error(f"planning['data'] must be one of {DATA_SOURCES} (got {self.planning.get('data')!r})")
 
 
 class OfficeSAC(SAC):
@@ -146,6 +159,7 @@ class OfficeSAC(SAC):
         self._update_credit = 0.0
         self._simulated_days = 0
         self._eval_env: gym.Env | None = None
+        self.mixer = PlanningMixer(self.config.planning) if self.config.planning else None
         if self.config.initial_weights:
             self.load_module_weights(self.config.initial_weights)
 
@@ -193,6 +207,9 @@ class OfficeSAC(SAC):
         return len(self.day_log)
 
     def _online_step(self) -> None:
+        if self.mixer is not None:  # the planning model's data days and its fit, when due
+            for row in self.mixer.before_iteration(self._real_days(), self.iteration, self._target_env()):
+                self.day_log.append(**row)
         with self.metrics.log_time((TIMERS, ENV_RUNNER_SAMPLING_TIMER)):
             episodes, env_runner_results = synchronous_parallel_sample(
                 worker_set=self.env_runner_group,
@@ -208,8 +225,9 @@ class OfficeSAC(SAC):
         new_days = len(costs)
         if costs:
             self.metrics.log_value(DEPLOYED_COST, float(np.mean(costs)), window=1)
+        planning_days = self._add_planning_days(new_days)
         if len(self.local_replay_buffer) >= self.config.learning_starts_days:
-            self._update_credit += self.config.updates_per_day * new_days
+            self._update_credit += self.config.updates_per_day * (new_days + planning_days)
             n_updates = int(math.floor(self._update_credit + 1e-9))
             self._update_credit -= n_updates
             if n_updates:
@@ -223,6 +241,27 @@ class OfficeSAC(SAC):
                     )
         self._maybe_evaluate(new_days)
         self._log_counts()
+
+    def _add_planning_days(self, real_days: int) -> int:
+        """The mixer's planning days for this iteration's real days, into the replay buffer."""
+        if self.mixer is None:
+            return 0
+        with self.metrics.log_time((TIMERS, PLANNING_SAMPLING_TIMER)):
+            columns = self.mixer.sample(self.module, real_days)
+        if columns is None:
+            return 0
+        self.local_replay_buffer.add(columns)
+        n = len(columns[Columns.REWARDS])
+        self._simulated_days += n
+        return n
+
+    def _target_env(self) -> gym.Env:
+        """A private copy of the target office (evaluations; the TOU days of the planning data)."""
+        if self._eval_env is None:
+            cfg = self.config
+            env_id = cfg.eval_env_id or cfg.env
+            self._eval_env = gym.make(env_id, **dict(cfg.eval_env_config or cfg.env_config)).unwrapped
+        return self._eval_env
 
     def _offline_step(self) -> None:
         batch_size = self.config.train_batch_size_per_learner
@@ -248,7 +287,7 @@ class OfficeSAC(SAC):
 
     def _record_days(self, episodes: list[Any]) -> tuple[dict[str, np.ndarray], list[float]]:
         """Transitions of the sampled episode chunks, and one day-table row per env step."""
-        obs, actions, rewards, next_obs, terminateds, costs = [], [], [], [], [], []
+        obs, actions, rewards, next_obs, terminateds, costs, points, demand = [], [], [], [], [], [], [], []
         for ep in episodes:
             o = np.asarray(ep.get_observations(), np.float32)
             infos = ep.get_infos()
@@ -262,6 +301,10 @@ class OfficeSAC(SAC):
                 info = infos[t + 1]
                 self.day_log.append(**day_row(self._real_days(), self.iteration, info, r[t]))
                 costs.append(float(info["cost_usd"]))
+                points.append(info["points"])
+                demand.append(info["demand_wh"])
+        if self.mixer is not None and points:
+            self.mixer.observe(np.stack(points), np.stack(demand))
         columns = {
             Columns.OBS: np.stack(obs),
             Columns.ACTIONS: np.stack(actions),
@@ -281,11 +324,7 @@ class OfficeSAC(SAC):
 
     def evaluate_policy(self) -> dict[str, Any]:
         """Deploy the deterministic policy on a private copy of the env (never counted as data)."""
-        if self._eval_env is None:
-            cfg = self.config
-            env_id = cfg.eval_env_id or cfg.env
-            self._eval_env = gym.make(env_id, **dict(cfg.eval_env_config or cfg.env_config)).unwrapped
-        env = self._eval_env
+        env = self._target_env()
         obs, _ = env.reset(seed=self.config.seed)
         rows = []
         for _ in range(self.config.eval_days):
@@ -303,6 +342,9 @@ class OfficeSAC(SAC):
     def _log_counts(self) -> None:
         self.metrics.log_value(REAL_DAYS, self._real_days(), reduce="max", window=1)
         self.metrics.log_value(SIMULATED_DAYS, self._simulated_days, reduce="max", window=1)
+        if self.mixer is not None:
+            self.metrics.log_value(PLANNING_DAYS, self.mixer.planning_days, reduce="max", window=1)
+            self.metrics.log_value(PLANNING_RATIO, self.mixer.ratio, window=1)
 
     # -- state -------------------------------------------------------------------------------
     @override(SAC)
@@ -314,9 +356,12 @@ class OfficeSAC(SAC):
         counts = {
             REAL_DAYS: self._real_days(),
             SIMULATED_DAYS: self._simulated_days,
+            PLANNING_DAYS: self.mixer.planning_days if self.mixer else 0,
             "iteration": self.iteration,
         }
         (Path(checkpoint_dir) / COUNTS_FILE).write_text(json.dumps(counts))
+        if self.mixer is not None and self.mixer.model is not None:
+            self.mixer.model.save(Path(checkpoint_dir) / PLANNING_DIR)
 
     @override(SAC)
     def get_state(self, *args: Any, **kwargs: Any) -> dict[str, Any]:
@@ -327,6 +372,7 @@ class OfficeSAC(SAC):
             "update_credit": self._update_credit,
             "simulated_days": self._simulated_days,
             "replay": self.local_replay_buffer.get_state() if self.local_replay_buffer else None,
+            "mixer": self.mixer.get_state() if self.mixer else None,
         }
         return state
 
@@ -342,3 +388,5 @@ class OfficeSAC(SAC):
         self._simulated_days = int(office["simulated_days"])
         if office["replay"] is not None and self.local_replay_buffer is not None:
             self.local_replay_buffer.set_state(office["replay"])
+        if office.get("mixer") is not None and self.mixer is not None:
+            self.mixer.set_state(office["mixer"])
