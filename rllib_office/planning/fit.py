@@ -133,3 +133,18 @@ def train_planning_model(config: PlanningModelConfig) -> PlanningModel:
     """A planning model fit on the config's random days of its target office."""
     office = office_of(config)
     return fit_planning_model(config, *data_days(config, office), office=office)
+
+
+def report_text(report: dict[str, Any]) -> str:
+    """The report as a few lines: the error on held-out and fresh days beside the constant baseline."""
+    lines = [
+        f"fit on {report['fit_days']} days, best epoch {report['best_epoch']} of {report['epochs_run']} "
+        f"(held-out loss {report['heldout_loss']:.4f}), {report['fit_seconds']:.1f} s",
+        f"{'':<26}{'MAE Wh/hour':>12}{'RMSE Wh':>10}{'MAE $/day':>11}",
+    ]
+    for part in ("heldout", "test"):
+        for who in ("model", "constant"):
+            e = report[part][who]
+            name = f"{part} ({report[part]['days']} d) {who}"
+            lines.append(f"{name:<26}{e['mae_wh']:>12.2f}{e['rmse_wh']:>10.2f}{e['usd_per_day_mae']:>11.2f}")
+    return "\n".join(lines)
