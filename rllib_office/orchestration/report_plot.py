@@ -61,3 +61,44 @@ def plot_runs(run_dirs: dict[str, Path], out_png: Path, title: str = "Annual cos
     fig.savefig(out_png)
     plt.close(fig)
     return out_png
+
+
+def plot_groups(trials: list, scenario, baselines: dict, out_png: Path, curve: str, title: str) -> Path:
+    """A sweep's figure: per group (controller and parameters), the mean over seeds of the
+    deployed cost's trailing mean (`curve="deployed"`) or of the policy's evaluations
+    (`"policy"`), with a band of ± one standard error; TOU, Flat and the oracle as lines.
+    DAgger runs' tables begin with their planning model's data days, billed as TOU, so their
+    curves come shifted right by those days (report_tables)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from rllib_office.orchestration.report_tables import mean_curve
+
+    groups: dict[str, list] = {}
+    for t in trials:
+        groups.setdefault(t.group, []).append(t)
+    fig, ax = plt.subplots(figsize=(9, 5), dpi=120)
+    for i, (group, members) in enumerate(groups.items()):
+        c = mean_curve(members, curve)
+        mean = annual_cost_usd(c["mean"].to_numpy(), scenario)
+        sem = scenario.business_days_per_year * c["sem"].fillna(0).to_numpy()
+        style = "-" if curve == "deployed" else "o-"
+        ax.plot(c.index, mean, style, ms=2.5, color=f"C{i}", label=f"{group} (n={len(members)})")
+        ax.fill_between(c.index, mean - sem, mean + sem, color=f"C{i}", alpha=0.2, lw=0)
+    for name, ls in (("tou", "--"), ("flat", ":"), ("oracle", "-.")):
+        b = baselines[name]
+        ax.axhline(b.usd_per_year, color="k", ls=ls, lw=1, label=f"{name.upper()} ${b.usd_per_year:,.0f}/yr")
+    what = "deployed cost, trailing mean" if curve == "deployed" else "deterministic policy, evaluated"
+    first = trials[0].summary
+    ax.set_xlabel("real (target-office) days")
+    ax.set_ylabel("$ per year (Social Game included)")
+    ax.set_title(f"{title}\n{what}; mean ± s.e. over seeds; {scenario.name} (source: {first['source']})", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    out_png.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out_png)
+    plt.close(fig)
+    return out_png

@@ -1,0 +1,128 @@
+"""`rllib-office report EXPERIMENT_DIR`: a sweep's figures as PNGs and a Markdown table.
+
+Reads every finished trial of the sweep folder (its `trial.json`, `summary.json` and tables),
+groups trials by controller and parameters (seeds are the samples), and writes under
+`EXPERIMENT_DIR/report/`:
+
+    cost_vs_real_days.png      deployed cost (trailing mean), mean ± standard error over seeds
+    policy_vs_real_days.png    the deterministic policy's evaluations, mean ± standard error
+    results.md                 the figures of `report_tables`, beside the paper's reported ones
+    results.json               the same figures, as numbers
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+
+from rllib_office.errors import ConfigError
+from rllib_office.orchestration.report_tables import COST_AT_DAYS, Trial, group_figures
+from rllib_office.orchestration.sweep_config import Sweep
+from rllib_office.paths import CONFIG_DIR
+
+PAPER_FILE = CONFIG_DIR / "paper_reported.yaml"
+REPORT_DIR = "report"
+COLUMNS = [  # figure key, header, format
+    ("data_cost_days", "data cost (real days)", ",.0f"),
+    *[(f"usd_per_year_at_{d}", f"$/yr at {d:,} days", ",.0f") for d in COST_AT_DAYS],
+    ("converged_usd_per_year", "converged $/yr", ",.0f"),
+    ("regret_usd_per_year", "regret to oracle $/yr", ",.0f"),
+    ("cumulative_regret_usd", "cumulative regret $", ",.0f"),
+    ("co2_kg_per_year", "kg CO2/yr", ",.0f"),
+    ("real_days", "real days", ",.0f"),
+    ("simulated_days", "simulated days", ",.0f"),
+    ("planning_days", "planning-model days", ",.0f"),
+    ("wall_time_s", "wall time (s)", ",.0f"),
+]
+
+
+def load_trials(exp_dir: Path) -> tuple[list[Trial], Sweep]:
+    """Every finished trial of a sweep folder, and the sweep's saved config (sweep.json)."""
+    from rllib_office.orchestration.sweep_trial import SweepConstants
+    from rllib_office.orchestration.sweeps import SWEEP_FILE, TRIAL_FILE
+
+    if not (exp_dir / SWEEP_FILE).exists():
+        raise ConfigError(f"report: {str(exp_dir)!r} is not a sweep folder (no {SWEEP_FILE}); run `rllib-office sweep`")
+    trials = []
+    for info_file in sorted(exp_dir.glob(f"*/{TRIAL_FILE}")):
+        d = info_file.parent
+        info = json.loads(info_file.read_text())
+        summary = json.loads((d / "summary.json").read_text())
+        days, evals = pd.read_parquet(d / "days.parquet"), pd.read_parquet(d / "evals.parquet")
+        trials.append(Trial(group=info["group"], kind=summary["kind"], summary=summary, days=days, evals=evals))
+    if not trials:
+        raise ConfigError(f"report: {str(exp_dir)!r} has no finished trial yet")
+    return trials, SweepConstants.model_validate_json((exp_dir / SWEEP_FILE).read_text()).resolved.sweep
+
+
+def paper_figures(section: str) -> tuple[str, dict[str, dict[str, Any]]]:
+    """The paper's reported figures (tune_configs/paper_reported.yaml): its source, kind -> figures."""
+    data = yaml.safe_load(PAPER_FILE.read_text())
+    return " ".join(data["source"].split()), data["sections"].get(section, {})
+
+
+def _paper_text(fig: dict[str, Any]) -> str:
+    parts = []
+    if "data_cost_days" in fig:
+        parts.append(f"data cost ≈ {fig['data_cost_days']:,} days")
+    if "converged_usd_per_year" in fig:
+        parts.append(f"converged ≈ ${fig['converged_usd_per_year']:,}/yr")
+    if fig.get("note"):
+        parts.append(fig["note"])
+    return "; ".join(parts)
+
+
+def results_markdown(trials: list[Trial], sweep: Sweep, figures: dict[str, Any], baselines: dict) -> str:
+    """The table of results.md: one row per group, the baselines, the paper's figures beside."""
+    s = trials[0].summary
+    source, paper = paper_figures(sweep.paper)
+    kinds = {t.group: t.kind for t in trials}
+    seeds = {g: sum(1 for t in trials if t.group == g) for g in figures}
+    lines = [
+        f"# {sweep.name}: results",
+        "",
+        f"Scenario `{s['scenario']}` (source: {s['source']}). Mean ± standard error over seeds, from each "
+        f"trial's days.parquet; trailing window {s['window_days']} days; $/yr = business days x $/day + "
+        "the Social Game's yearly cost (not for Flat). Data cost: real days until the trailing mean deployed "
+        "cost falls below TOU's and stays below; DAgger's tables begin with its planning model's data days, "
+        "billed as TOU.",
+        "",
+        "| controller | seeds | " + " | ".join(h for _, h, _ in COLUMNS) + " | the paper reports |",
+        "|---|---:|" + "---:|" * len(COLUMNS) + "---|",
+    ]
+    for group, stats in figures.items():
+        cells = [stats[k].text(fmt, "never" if k == "data_cost_days" else "") for k, _, fmt in COLUMNS]
+        said = _paper_text(paper.get(kinds[group], {}))
+        lines.append(f"| {group} | {seeds[group]} | " + " | ".join(cells) + f" | {said} |")
+    for name, b in baselines.items():
+        cells = {"converged_usd_per_year": f"{b.usd_per_year:,.0f}", "co2_kg_per_year": f"{b.co2_kg_per_year:,.0f}"}
+        lines.append(f"| {name.upper()} | | " + " | ".join(cells.get(k, "") for k, _, _ in COLUMNS) + " | |")
+    lines += ["", f"The paper's figures: {source}; experiments.md, \"What the paper reported\"."]
+    return "\n".join(lines) + "\n"
+
+
+def build_report(exp_dir: Path) -> Path:
+    """Write the PNGs, results.md and results.json under `exp_dir/report/`; returns that folder."""
+    from rllib_office.orchestration.report_plot import plot_groups
+    from rllib_office.sim.baselines import all_baselines
+    from rllib_office.sim.scenario import load_scenario
+
+    exp_dir = exp_dir.resolve()
+    trials, sweep = load_trials(exp_dir)
+    exp = json.loads(next(exp_dir.glob("*/experiment.json")).read_text())
+    scenario = load_scenario(exp["scenario"], **exp["scenario_overrides"])
+    base = all_baselines(scenario)
+    figures = group_figures(trials, scenario)
+    out = exp_dir / REPORT_DIR
+    out.mkdir(exist_ok=True)
+    (out / "results.md").write_text(results_markdown(trials, sweep, figures, base))
+    numbers = {g: {k: vars(v) for k, v in stats.items()} for g, stats in figures.items()}
+    (out / "results.json").write_text(json.dumps(numbers, indent=2))
+    title = f"{sweep.name}: annual cost against real days"
+    plot_groups(trials, scenario, base, out / "cost_vs_real_days.png", "deployed", title)
+    plot_groups(trials, scenario, base, out / "policy_vs_real_days.png", "policy", title)
+    return out

@@ -1,0 +1,78 @@
+"""The report's figures on hand-made day tables whose answers are known."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rllib_office.orchestration.report_tables import Stat, Trial, group_figures, mean_curve
+from rllib_office.sim.baselines import all_baselines
+from rllib_office.sim.scenario import load_scenario
+
+SCENARIO = load_scenario("officelearn-2021")
+BASE = all_baselines(SCENARIO)
+TOU, ORACLE = BASE["tou"].usd_per_day, BASE["oracle"].usd_per_day
+
+
+def _trial(cost: np.ndarray, group: str = "g", planning_days: int = 0, window: int = 10) -> Trial:
+    n = len(cost)
+    days = pd.DataFrame({"day": np.arange(n), "cost_usd": cost, "co2_kg": np.full(n, 2.0)})
+    evals = pd.DataFrame({"day": np.arange(0, n + 1, 10), "cost_usd": np.full(len(range(0, n + 1, 10)), 50.0)})
+    summary = {
+        "window_days": window,
+        "tou_usd_per_day": TOU,
+        "oracle_usd_per_day": ORACLE,
+        "oracle_usd_per_year": BASE["oracle"].usd_per_year,
+        "simulated_days": 7,
+        "wall_time_s": 3.0,
+        "planning_days": planning_days,
+    }
+    return Trial(group=group, kind="online_sac", summary=summary, days=days, evals=evals)
+
+
+def _annual(usd_per_day: float) -> float:
+    return SCENARIO.business_days_per_year * usd_per_day + SCENARIO.social_game_usd_per_year
+
+
+def test_cost_at_days_converged_and_data_cost_of_one_run():
+    cost = np.r_[np.full(1500, TOU + 10.0), np.full(500, ORACLE)]  # above TOU, then at the oracle
+    f = group_figures([_trial(cost)], SCENARIO)["g"]
+    assert f["usd_per_year_at_1000"].mean == pytest.approx(_annual(TOU + 10.0))
+    assert f["usd_per_year_at_4000"].mean is None and f["usd_per_year_at_4000"].text() == ""  # shorter run: blank
+    assert f["converged_usd_per_year"].mean == pytest.approx(_annual(ORACLE))
+    assert f["regret_usd_per_year"].mean == pytest.approx(0.0, abs=1e-6)
+    assert f["cumulative_regret_usd"].mean == pytest.approx(1500 * (TOU + 10.0 - ORACLE))
+    # The 10-day trailing mean drops below TOU on the 1502nd day (index 1501 holds 8 high days of 10).
+    trailing = pd.Series(cost).rolling(10, min_periods=1).mean().to_numpy()
+    assert f["data_cost_days"].mean == int(np.flatnonzero(trailing >= TOU)[-1]) + 1
+    assert f["co2_kg_per_year"].mean == pytest.approx(2.0 * SCENARIO.business_days_per_year)
+
+
+def test_a_dagger_table_starts_with_its_tou_days_which_count_as_data_cost():
+    cost = np.r_[np.full(1000, TOU), np.full(300, ORACLE)]  # the planning model's data days, billed as TOU
+    f = group_figures([_trial(cost, "dagger", planning_days=5000)], SCENARIO)["dagger"]
+    assert f["real_days"].mean == 1300 and f["planning_days"].mean == 5000  # planning days are never real days
+    assert f["data_cost_days"].mean == 1000  # TOU is not below TOU: those days count
+    assert f["usd_per_year_at_1000"].mean == pytest.approx(_annual(TOU))
+    assert f["cumulative_regret_usd"].mean == pytest.approx(1000 * (TOU - ORACLE))
+
+
+def test_mean_and_standard_error_over_seeds():
+    trials = [_trial(np.full(100, v), "g") for v in (40.0, 50.0, 60.0)]
+    f = group_figures(trials, SCENARIO)["g"]["converged_usd_per_year"]
+    sem = np.std([_annual(v) for v in (40.0, 50.0, 60.0)], ddof=1) / math.sqrt(3)
+    assert f.mean == pytest.approx(_annual(50.0)) and f.sem == pytest.approx(sem) and f.n == 3
+    curve = mean_curve(trials)
+    assert curve["mean"].iloc[-1] == pytest.approx(50.0) and curve["sem"].iloc[-1] == pytest.approx(10 / math.sqrt(3))
+
+
+def test_a_trial_that_never_beats_tou_is_counted_not_hidden():
+    s = Stat.of([100.0, None, 300.0])
+    assert s.mean == 200.0 and s.n == 2 and s.missing == 1
+    assert s.text(",.0f", "never") == "200 ± 100 (1 of 3: never)"
+    assert Stat.of([None, None]).text(",.0f", "never") == "never"
+    above = _trial(np.full(200, TOU + 5.0))
+    assert group_figures([above], SCENARIO)["g"]["data_cost_days"].text(",.0f", "never") == "never"
