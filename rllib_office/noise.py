@@ -19,6 +19,7 @@ NOISE = re.compile(
             r"Install gputil for GPU system monitoring",
             r"Checkpoint successfully created at",
             r"`\w+` has been deprecated. Use `",
+            r"Trainable\.setup took [\d.]+ seconds",  # a sweep trial builds its Algorithm: seconds, by design
         ]
     )
 )
@@ -43,6 +44,7 @@ SOURCES = (
     "ray.tune.utils.util",
     "ray.train._internal.storage",
     "ray.train.v2._internal.execution.storage",
+    "ray.tune.trainable.trainable",
 )
 
 

@@ -52,8 +52,9 @@ class SweepTrial(tune.Trainable):
         init = str(final_checkpoint(Path(self.exp.init_from), "init_from")) if self.exp.init_from else None
         self.algo = algorithm_config(self.exp, init_weights=init).build_algo()
         self.schedule = schedule(self.exp)
-        ctx = ray.get_runtime_context()
-        self.node = {NODE_ID: ctx.get_node_id(), NODE_IP: ray.util.get_node_ip_address()}
+        node_id = ray.get_runtime_context().get_node_id()  # the node's address as the cluster knows it
+        ip = next((n["NodeManagerAddress"] for n in ray.nodes() if n["NodeID"] == node_id), None)
+        self.node = {NODE_ID: node_id, NODE_IP: ip}
 
     def step(self) -> dict[str, Any]:
         result = self.algo.train()
