@@ -7,6 +7,7 @@ Layout of a run folder `DIR` (`rllib-office train CONFIG --out DIR`):
     DIR/days.parquet      every real day deployed (rllib_office.rl.bookkeeping.DAY_COLUMNS)
     DIR/evals.parquet     every evaluation of the deterministic policy (same columns)
     DIR/summary.json      the scores (rllib_office.orchestration.scores) and the checkpoints
+    DIR/planning_model/   DAgger runs: the planning model (rllib_office.planning.model), from the final checkpoint
 """
 
 from __future__ import annotations
@@ -123,13 +124,23 @@ def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra
     """Copy the tables of a run's final checkpoint into `out` and write its summary.json there
     (a sweep calls it for each trial's folder)."""
     from rllib_office.orchestration.scores import summarize
-    from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, EVALS_FILE, SIMULATED_DAYS
+    from rllib_office.planning.model import METADATA_FILE
+    from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, EVALS_FILE, PLANNING_DIR, SIMULATED_DAYS
 
     for name in (DAYS_FILE, EVALS_FILE):
         shutil.copyfile(ckpt / name, out / name)
     counts = json.loads((ckpt / COUNTS_FILE).read_text())
     summary = summarize(exp, out, counts, wall_time_s=wall_time_s)
     summary.update({"checkpoint": str(ckpt), **(extra or {})})
+    if (ckpt / PLANNING_DIR).exists():  # DAgger: its planning model, and how well it predicts
+        shutil.copytree(ckpt / PLANNING_DIR, out / PLANNING_DIR, dirs_exist_ok=True)
+        meta = json.loads((out / PLANNING_DIR / METADATA_FILE).read_text())
+        summary["planning_model"] = {
+            "folder": str(out / PLANNING_DIR),
+            "data_days": meta["config"]["data_days"],
+            "heldout": meta["report"]["heldout"],
+            "test": meta["report"]["test"],
+        }
     if exp.init_from:  # the pretraining's simulated days (up to its checkpoint) are this controller's too
         init = final_checkpoint(Path(exp.init_from), "init_from")
         pre = json.loads((init / COUNTS_FILE).read_text())[SIMULATED_DAYS]
