@@ -132,7 +132,7 @@ def train(
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
 ) -> None:
     """Run one experiment (a Ray Tune run of one trial) and write its tables and summary."""
-    from rllib_office.orchestration.config_files import parse_sets
+    from rllib_office.config_files import parse_sets
     from rllib_office.orchestration.experiment import load_experiment
     from rllib_office.orchestration.runs import run_experiment
 
@@ -204,6 +204,90 @@ def bench_dataset_cmd(
 
 
 # -- end bench dataset ------------------------------------------------------------------------------
+
+
+# -- sweep, report, submit (rllib_office.orchestration: sweeps, reports, the cluster) -------------
+@app.command()
+@user_errors
+def sweep(
+    config: str = typer.Argument(..., help="A sweep: a name in tune_configs/sweeps/ or a YAML path."),
+    out: Path | None = typer.Option(None, "--out", "-o", help="Tune experiment folder (default results/sweeps/NAME)."),
+    resume: bool = typer.Option(False, "--resume", help="Continue an interrupted sweep in --out."),
+    set_: list[str] = typer.Option([], "--set", help="Override a sweep field: --set grid.seed=[0,1]"),
+    num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all; none on a cluster)."),
+) -> None:
+    """A Ray Tune experiment of many trials (experiments x grid x seeds); tables per trial."""
+    from rllib_office.config_files import parse_sets
+    from rllib_office.orchestration.sweep_config import load_sweep
+    from rllib_office.orchestration.sweeps import SweepIncomplete, run_sweep
+
+    resolved = load_sweep(config, parse_sets(set_))
+    out = out or Path("results/sweeps") / resolved.sweep.name
+    try:
+        trials = run_sweep(resolved, out, resume=resume, num_cpus=num_cpus)
+    except SweepIncomplete as exc:
+        typer.echo(f"rllib-office: sweep incomplete: {exc}", err=True)
+        raise typer.Exit(1) from None
+    typer.echo(f"{len(trials)} trials finished in {out.resolve()}; next: rllib-office report {out}")
+
+
+@app.command()
+@user_errors
+def report(
+    experiment_dir: Path = typer.Argument(..., help="A sweep folder (rllib-office sweep --out)."),
+) -> None:
+    """The sweep's figures: cost against real days (PNG) and results.md beside the paper's figures."""
+    from rllib_office.orchestration.report import build_report
+
+    out = build_report(experiment_dir)
+    typer.echo((out / "results.md").read_text())
+    typer.echo(f"report in {out}")
+
+
+@app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
+@user_errors
+def submit(
+    ctx: typer.Context,
+    address: str | None = typer.Option(None, help="The cluster's dashboard (default $RAY_ADDRESS or 127.0.0.1:8265)."),
+    token_file: Path | None = typer.Option(None, help="Ray's auth token file (default ~/.ray/auth_token if any)."),
+    wait: bool = typer.Option(True, "--wait/--no-wait", help="Follow the job's logs until it ends."),
+    dry_run: bool = typer.Option(False, "--dry-run", help="Print the `ray job submit` command only."),
+) -> None:
+    """Run an rllib-office command on a Ray cluster: `rllib-office submit -- sweep paper_figure`."""
+    from rllib_office.orchestration.submit import submit as submit_job
+
+    raise typer.Exit(submit_job(list(ctx.args), address, token_file, wait, dry_run))
+
+
+@bench_app.command("sweep")
+@user_errors
+def bench_sweep_cmd(
+    fraction_dir: Path = typer.Argument(..., help="A finished sweep of the same experiments on fewer days/seeds."),
+    full: str = typer.Option("paper_figure", help="The sweep whose wall time to extrapolate."),
+    pretrain_s: float = typer.Option(0.0, help="Seconds of pretraining to add (0: the checkpoint exists)."),
+    as_json: bool = typer.Option(False, "--json"),
+) -> None:
+    """A whole sweep's wall time on this machine, extrapolated from a measured fraction of it."""
+    from rllib_office.orchestration.bench_sweep import extrapolate
+    from rllib_office.orchestration.sweep_config import load_sweep
+
+    r = extrapolate(load_sweep(full), fraction_dir, pretrain_s)
+    if as_json:
+        typer.echo(json.dumps(r, indent=2))
+        return
+    for name, rate in r["rates"].items():
+        typer.echo(
+            f"{name:<24} measured {rate['measured_days']:>6,} days in {rate['measured_s']:>7.0f} s; fixed "
+            f"{rate['fixed_s']:>5.0f} s + {rate['s_per_day'] * 1000:.1f} s per 1000 days "
+            f"-> {r['per_trial_s'][name]:,.0f} s"
+        )
+    typer.echo(
+        f"{r['sweep']}: {r['trials']} trials, {r['concurrency']} at a time, + {r['pretrain_s']:.0f} s pretraining: "
+        f"{r['wall_s']:,.0f} s = {r['wall_s'] / 3600:.1f} h"
+    )
+
+
+# -- end sweep, report, submit ----------------------------------------------------------------------
 
 
 # -- planning model (rllib_office.planning) ---------------------------------------------------------
