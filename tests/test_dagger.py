@@ -81,7 +81,7 @@ def test_dagger_samples_exactly_the_schedules_days(dagger_run):
 
 
 def test_two_stage_blends_from_its_own_data_days(ray_session, tmp_path):
-    exp = load_experiment(EXPERIMENTS / "two_stage_dagger_sac_smoke.yaml")
+    exp = load_experiment(EXPERIMENTS / "two_stage_dagger_sac_smoke.yaml", {"online": {"real_days": 150}})
     summary = run_experiment(exp, tmp_path / "run", progress=False)
     data_days, per = exp.planning_model_config().data_days, exp.online.days_per_iteration
     results = _results(tmp_path / "run")
@@ -97,7 +97,9 @@ def test_two_stage_blends_from_its_own_data_days(ray_session, tmp_path):
 
 def test_offline_dagger_starts_from_given_weights(dagger_run, tmp_path):
     _, weights_run, weights_summary = dagger_run  # any finished run's final weights serve as "pretrained"
-    exp = load_experiment(EXPERIMENTS / "offline_dagger_sac_smoke.yaml", {"init_from": str(weights_run)})
+    exp = load_experiment(
+        EXPERIMENTS / "offline_dagger_sac_smoke.yaml", {"init_from": str(weights_run), "online": {"real_days": 150}}
+    )
     summary = run_experiment(exp, tmp_path / "run", progress=False)
     planning = _planning_after(exp, len(_results(tmp_path / "run")))
     assert summary["real_days"] == exp.online.real_days and summary["planning_days"] == planning
@@ -106,8 +108,8 @@ def test_offline_dagger_starts_from_given_weights(dagger_run, tmp_path):
 
 
 def _checkpoint_known_to_tune(run: Path) -> bool:
-    """Tune saved its experiment state (at most every 10 s) after a second trial checkpoint was
-    written, so the first is registered there: a restore starts from a checkpoint, not day 0."""
+    """Tune saved its experiment state (throttled) after a second trial checkpoint was written, so
+    the first is registered there: a restore starts from a checkpoint, not from day 0."""
     checkpoints = sorted(run.glob("tune/*/*/checkpoint_*"))
     states = list(run.glob("tune/*/experiment_state-*.json"))
     return len(checkpoints) >= 2 and max(s.stat().st_mtime for s in states) > checkpoints[1].stat().st_mtime
@@ -118,7 +120,7 @@ def test_resume_after_kill_continues_the_schedule(tmp_path):
     cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "dagger_sac_smoke.yaml"),
            "--out", str(run), "--num-cpus", "2", "--set", "online.checkpoint_every_iterations=1",
            "--set", "online.real_days=250"]  # fmt: skip
-    env = {**os.environ, "RAY_ADDRESS": ""}
+    env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
     first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env)
     deadline = time.time() + 240
     while not _checkpoint_known_to_tune(run) and time.time() < deadline and first.poll() is None:
