@@ -275,14 +275,15 @@ def bench_sweep_cmd(
     if as_json:
         typer.echo(json.dumps(r, indent=2))
         return
-    for name, rate in r["rates"].items():
+    for name, f in r["fits"].items():
         typer.echo(
-            f"{name:<24} measured {rate['measured_days']:>6,} days in {rate['measured_s']:>7.0f} s; fixed "
-            f"{rate['fixed_s']:>5.0f} s + {rate['s_per_day'] * 1000:.1f} s per 1000 days "
-            f"-> {r['per_trial_s'][name]:,.0f} s"
+            f"{name:<22} measured {f['measured_days']:>6,} days in {f['measured_s']:>5.0f} s; "
+            f"{f['s_per_1000_days_trained']:.0f} s per 1000 days trained on (real + planning; "
+            f"{f['planning_days']:,} planning days in all) -> {r['per_trial_s'][name]:,.0f} s a trial"
         )
     typer.echo(
-        f"{r['sweep']}: {r['trials']} trials, {r['concurrency']} at a time, + {r['pretrain_s']:.0f} s pretraining: "
+        f"{r['sweep']}: {r['trials']} trials, {r['concurrency']} at a time, overhead x{r['overhead_factor']:.2f}, "
+        f"+ {r['pretrain_s']:.0f} s pretraining: "
         f"{r['wall_s']:,.0f} s = {r['wall_s'] / 3600:.1f} h"
     )
 
