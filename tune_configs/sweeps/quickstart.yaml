@@ -1,5 +1,5 @@
 # The README's main job (rllib-office quickstart): Online against Offline-Online SAC, 2 seeds
-# each, 2000 real days, after a short pretraining on the quickstart dataset; about 10 minutes
+# each, 4000 real days, after a short pretraining on the quickstart dataset; about 10 minutes
 # on 2 cores. The same machinery as paper_figure, on a small budget.
 name: quickstart
 description: Online against Offline-Online SAC on small budgets, 2 seeds each.
@@ -8,7 +8,7 @@ experiments:
   - {config: offline_online_sac, label: Offline-Online SAC}
 overrides:
   online:
-    real_days: 2000
+    real_days: 4000
 grid:
   seed: [0, 1]
 pretrain:
