@@ -43,17 +43,19 @@ def plot_runs(run_dirs: dict[str, Path], out_png: Path, title: str = "Annual cos
         if len(evals):
             ax.plot(evals["day"], annual_cost_usd(evals["cost_usd"], scenario), "o", ms=3, color=color, alpha=0.7,
                     label=f"{label}: deterministic policy")  # fmt: skip
-    for name, style in (("tou", "--"), ("flat", ":"), ("oracle", "-.")):
-        ax.axhline(
-            base[name].usd_per_year,
-            color="k",
-            ls=style,
-            lw=1,
-            label=f"{name.upper()} ${base[name].usd_per_year:,.0f}/yr",
-        )
     ax.set_xlabel("real days")
-    ax.set_ylabel("$ per year (Social Game included)")
     ax.set_title(f"{title}\nscenario {scenario.name} (source: {first['source']})", fontsize=10)
+    return _finish(fig, ax, base, out_png)
+
+
+def _finish(fig, ax, baselines: dict, out_png: Path) -> Path:
+    """TOU, Flat and the oracle as horizontal lines, the common axes dressing, and the PNG."""
+    import matplotlib.pyplot as plt
+
+    for name, ls in (("tou", "--"), ("flat", ":"), ("oracle", "-.")):
+        b = baselines[name]
+        ax.axhline(b.usd_per_year, color="k", ls=ls, lw=1, label=f"{name.upper()} ${b.usd_per_year:,.0f}/yr")
+    ax.set_ylabel("$ per year (Social Game included)")
     ax.legend(fontsize=7, loc="upper right")
     ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -87,18 +89,8 @@ def plot_groups(trials: list, scenario, baselines: dict, out_png: Path, curve: s
         style = "-" if curve == "deployed" else "o-"
         ax.plot(c.index, mean, style, ms=2.5, color=f"C{i}", label=f"{group} (n={len(members)})")
         ax.fill_between(c.index, mean - sem, mean + sem, color=f"C{i}", alpha=0.2, lw=0)
-    for name, ls in (("tou", "--"), ("flat", ":"), ("oracle", "-.")):
-        b = baselines[name]
-        ax.axhline(b.usd_per_year, color="k", ls=ls, lw=1, label=f"{name.upper()} ${b.usd_per_year:,.0f}/yr")
     what = "deployed cost, trailing mean" if curve == "deployed" else "deterministic policy, evaluated"
     first = trials[0].summary
     ax.set_xlabel("real (target-office) days")
-    ax.set_ylabel("$ per year (Social Game included)")
     ax.set_title(f"{title}\n{what}; mean ± s.e. over seeds; {scenario.name} (source: {first['source']})", fontsize=9)
-    ax.legend(fontsize=7, loc="upper right")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    out_png.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out_png)
-    plt.close(fig)
-    return out_png
+    return _finish(fig, ax, baselines, out_png)
