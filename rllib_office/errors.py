@@ -6,6 +6,10 @@ allowed; the CLI prints it without a traceback. Everything else is a bug and kee
 
 from __future__ import annotations
 
+from typing import Any, TypeVar
+
+M = TypeVar("M")
+
 
 class ConfigError(ValueError):
     """A user's config, override, dataset or input is invalid; the message is one line."""
@@ -27,3 +31,13 @@ def format_validation_error(source: str, exc: Exception) -> str:
         shown = "" if quiet else f" (got {got!r})"
         parts.append(f"{loc}: {msg}{shown}")
     return f"{source}: " + "; ".join(parts)
+
+
+def validated(model: type[M], data: Any, source: str) -> M:
+    """`model.model_validate(data)`, a pydantic error turned into one ConfigError line."""
+    from pydantic import ValidationError
+
+    try:
+        return model.model_validate(data)  # type: ignore[attr-defined]
+    except ValidationError as exc:
+        raise ConfigError(format_validation_error(source, exc)) from None

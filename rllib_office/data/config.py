@@ -16,7 +16,6 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
-    ValidationError,
     ValidationInfo,
     field_validator,
     model_validator,
@@ -25,7 +24,7 @@ from pydantic import (
 from rllib_office.config_files import read_config
 from rllib_office.data.behaviour import check_options, get_behaviour
 from rllib_office.data.schema import Format
-from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.errors import ConfigError, validated
 from rllib_office.paths import DATASET_CONFIG_DIR
 from rllib_office.sim.scenario import ResponseName, Scenario, load_scenario
 
@@ -169,9 +168,6 @@ def load_dataset_config(config: str | Path | DatasetConfig, **overrides: Any) ->
     unknown = set(overrides) - set(DatasetConfig.model_fields)
     if unknown:
         raise ConfigError(f"{source}: unknown override {', '.join(sorted(unknown))}")
-    try:
-        validated = DatasetConfig.model_validate({**data, **overrides})
-    except ValidationError as exc:
-        raise ConfigError(format_validation_error(source, exc)) from None
-    check_against_scenario(validated, source)
-    return validated
+    checked = validated(DatasetConfig, {**data, **overrides}, source)
+    check_against_scenario(checked, source)
+    return checked

@@ -85,8 +85,13 @@ def trial_time(exp: Experiment, rows: list[dict]) -> tuple[float, dict]:
     add_real = exp.online.real_days - real[first]
     add_plan = planning_days(exp) - plan[first]
     total = float(secs[first] + per_day * (add_real + add_plan))
-    fit = {"measured_days": int(real[-1]), "measured_s": float(secs[-1]), "s_per_1000_days_trained": 1000 * per_day,
-           "planning_days": planning_days(exp), "predicted_s": total}
+    fit = {
+        "measured_days": int(real[-1]),
+        "measured_s": float(secs[-1]),
+        "s_per_1000_days_trained": 1000 * per_day,
+        "planning_days": planning_days(exp),
+        "predicted_s": total,
+    }
     return total, fit
 
 

@@ -10,10 +10,10 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from rllib_office.config_files import deep_merge, read_config
-from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.errors import ConfigError, validated
 from rllib_office.sim.scenario import load_scenario
 
 if TYPE_CHECKING:
@@ -183,10 +183,7 @@ def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -
     if overrides:
         data = deep_merge(data, overrides)
     source = f"experiment {data.get('name', Path(path).stem)!r}"
-    try:
-        exp = Experiment.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(format_validation_error(source, exc)) from None
+    exp = validated(Experiment, data, source)
     load_scenario(exp.scenario, **exp.scenario_overrides)  # the scenario must load too
     exp._check_planning()
     exp.check_paths()

@@ -101,7 +101,7 @@ def results_markdown(trials: list[Trial], sweep: Sweep, figures: dict[str, Any],
     for name, b in baselines.items():
         cells = {"converged_usd_per_year": f"{b.usd_per_year:,.0f}", "co2_kg_per_year": f"{b.co2_kg_per_year:,.0f}"}
         lines.append(f"| {name.upper()} | | " + " | ".join(cells.get(k, "") for k, _, _ in COLUMNS) + " | |")
-    lines += ["", f"The paper's figures: {source}; experiments.md, \"What the paper reported\"."]
+    lines += ["", f'The paper\'s figures: {source}; experiments.md, "What the paper reported".']
     return "\n".join(lines) + "\n"
 
 

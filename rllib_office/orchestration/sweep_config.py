@@ -15,10 +15,10 @@ import math
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from rllib_office.config_files import deep_merge, read_config
-from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.errors import ConfigError, validated
 from rllib_office.orchestration.experiment import Experiment
 from rllib_office.paths import CONFIG_DIR
 
@@ -172,10 +172,7 @@ class ResolvedSweep(BaseModel):
 
 
 def _validate(source: str, where: str, data: dict[str, Any]) -> Experiment:
-    try:
-        return Experiment.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(format_validation_error(f"{source}: {where}", exc)) from None
+    return validated(Experiment, data, f"{source}: {where}")
 
 
 def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> ResolvedSweep:
@@ -187,10 +184,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
     if overrides:
         data = deep_merge(data, overrides)
     source = f"sweep {data.get('name', path.stem)!r}"
-    try:
-        sweep = Sweep.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(format_validation_error(source, exc)) from None
+    sweep = validated(Sweep, data, source)
 
     experiments: dict[str, dict[str, Any]] = {}
     labels: dict[str, str] = {}

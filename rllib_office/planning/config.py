@@ -5,10 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from rllib_office.config_files import deep_merge, read_config
-from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.errors import validated
 from rllib_office.paths import CONFIG_DIR
 
 PLANNING_CONFIG_DIR = CONFIG_DIR / "planning"
@@ -59,7 +59,4 @@ def load_planning_config(name: str | Path, overrides: dict[str, Any] | None = No
     """A validated config from a name or path (with `extends:`) and overrides; one-line errors."""
     path = config_path(name)
     data = deep_merge(read_config(path), overrides or {})
-    try:
-        return PlanningModelConfig.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(format_validation_error(f"planning model {path.stem!r}", exc)) from None
+    return validated(PlanningModelConfig, data, f"planning model {path.stem!r}")

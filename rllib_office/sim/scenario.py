@@ -19,14 +19,13 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
-    ValidationError,
     ValidationInfo,
     field_validator,
     model_validator,
 )
 
 from rllib_office.config_files import read_config
-from rllib_office.errors import ConfigError, format_validation_error
+from rllib_office.errors import ConfigError, validated
 from rllib_office.paths import SCENARIO_DIR
 
 HOURS = 10
@@ -223,7 +222,4 @@ def load_scenario(scenario: str | Path | Scenario = "paper", **overrides: Any) -
         data = read_config(path)
         source = f"scenario {data.get('name', path.stem)!r}"
     _apply_overrides(data, overrides, source)
-    try:
-        return Scenario.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(format_validation_error(source, exc)) from None
+    return validated(Scenario, data, source)
