@@ -29,16 +29,10 @@ class TransitionReplayBuffer:
         self._data: dict[str, np.ndarray] = {}  # allocated at the first add, shaped by its rows
         self._next = 0
         self._size = 0
-        self._added = 0
         self._rng = np.random.default_rng(seed)
 
     def __len__(self) -> int:
         return self._size
-
-    @property
-    def num_added(self) -> int:
-        """Transitions added over the buffer's life (evicted ones included)."""
-        return self._added
 
     def add(self, columns: dict[str, np.ndarray]) -> None:
         """Append rows given as columns of equal length; the oldest rows make way when full."""
@@ -53,7 +47,6 @@ class TransitionReplayBuffer:
             self._data[key][idx] = columns[key]
         self._next = int((self._next + n) % self.capacity)
         self._size = min(self._size + n, self.capacity)
-        self._added += n
 
     def _allocate(self, columns: dict[str, np.ndarray]) -> None:
         dtypes = {Columns.REWARDS: np.float32, Columns.TERMINATEDS: np.bool_}
@@ -79,7 +72,6 @@ class TransitionReplayBuffer:
             "data": {k: v[: self._size].copy() for k, v in self._data.items()},
             "next": self._next,
             "size": self._size,
-            "added": self._added,
             "rng": self._rng.bit_generator.state,
         }
 
@@ -89,7 +81,7 @@ class TransitionReplayBuffer:
             self._allocate(state["data"])
         for k, v in state["data"].items():
             self._data[k][:size] = v
-        self._next, self._size, self._added = int(state["next"]), size, int(state["added"])
+        self._next, self._size = int(state["next"]), size
         self._rng.bit_generator.state = state["rng"]
 
 
