@@ -95,10 +95,28 @@ def two_nodes():
     gcs, dash, client, *ports = _free_ports(15)
     # A temp dir per node: on one machine, nodes sharing one would share (and delete) each other's job files.
     head_temp, worker_temp = ["--temp-dir", str(root / "head")], ["--temp-dir", str(root / "worker")]
-    head = [str(BIN / "ray"), "start", "--head", "--node-ip-address", LOOPBACK, "--dashboard-host", LOOPBACK,
-            "--port", str(gcs), "--dashboard-port", str(dash), "--ray-client-server-port", str(client),
-            "--num-cpus", "1", "--include-dashboard", "true", "--disable-usage-stats", *head_temp,
-            *_node_ports(ports[:6])]
+    head = [
+        str(BIN / "ray"),
+        "start",
+        "--head",
+        "--node-ip-address",
+        LOOPBACK,
+        "--dashboard-host",
+        LOOPBACK,
+        "--port",
+        str(gcs),
+        "--dashboard-port",
+        str(dash),
+        "--ray-client-server-port",
+        str(client),
+        "--num-cpus",
+        "1",
+        "--include-dashboard",
+        "true",
+        "--disable-usage-stats",
+        *head_temp,
+        *_node_ports(ports[:6]),
+    ]
     worker = [str(BIN / "ray"), "start", "--address", f"{LOOPBACK}:{gcs}", "--node-ip-address", LOOPBACK,
               "--num-cpus", "1", "--disable-usage-stats", *worker_temp, *_node_ports(ports[6:12])]  # fmt: skip
     try:
@@ -154,6 +172,7 @@ def test_smoke_sweep_submitted_as_a_job_runs_on_both_nodes_then_both_stop(ray_se
     _stop(str(root))
     assert not _pids_of(str(root))
     assert ray_session.get(ray_session.put(41)) == 41 and ray_session.cluster_resources().get("CPU") == 2
+
 
 def test_submit_carries_the_repository_without_venv_results_or_data():
     from rllib_office.orchestration.submit import auth_env, runtime_env, submit_command

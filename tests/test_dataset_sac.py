@@ -25,9 +25,7 @@ def test_sac_behaviour_dataset_is_valid_and_not_random(ray_session, tmp_path):
     assert meta["behaviour"]["name"] == "sac"
     report = validate_dataset(sac, sample=0)  # every reward recomputed from the environment
     assert report.rows == SMALL["transitions"]
-    rand = generate_dataset(
-        "smoke_sac", tmp_path / "random", progress=False, behaviour={"name": "random"}, **SMALL
-    )
+    rand = generate_dataset("smoke_sac", tmp_path / "random", progress=False, behaviour={"name": "random"}, **SMALL)
     a, b = _actions(sac), _actions(rand)
     assert a.shape == b.shape and np.abs(a).max() <= 1.0
     assert not np.allclose(a, b)

@@ -47,6 +47,30 @@ def test_beats_the_constant_prediction_on_heldout_and_fresh_days(model):
     assert again["mae_wh"] == pytest.approx(r["test"]["model"]["mae_wh"], rel=0.25)
 
 
+def test_predictions_stay_in_the_training_range_and_bills_positive(model, tmp_path):
+    """Far outside the data an MLP extrapolates freely: each hour is clipped to the training
+    days' range. Over the whole action box (corners included) the fitted model's bills stay
+    positive; a model that predicts a bill <= 0 stops the planning env with a clear error."""
+    rng = np.random.default_rng(7)
+    wild = rng.uniform(-1e3, 1e3, (256, 10))
+    demand = model.predict(wild)
+    assert np.all(demand >= model.y_min.numpy() - 1e-4) and np.all(demand <= model.y_max.numpy() + 1e-4)
+    office = office_of(model.config)
+    box = np.concatenate([rng.uniform(0, 10, (4096, 10)), 10.0 * rng.integers(0, 2, (4096, 10))])
+    outcome = office.outcome(box, model.predict(box))
+    assert np.all(outcome.cost_usd > 0) and np.all(np.isfinite(outcome.reward))
+
+    env = PlanningEnv(model)
+    env.reset(seed=0)
+    broken = load_planning_model(model.save(tmp_path / "broken"))
+    with torch.no_grad():
+        broken.y_max.fill_(-1.0)
+        broken.y_min.fill_(-2.0)
+    env.model = broken
+    with pytest.raises(ValueError, match=r"predicts a bill of \$-.* <= 0"):
+        env.step(np.zeros(10, dtype=np.float32))
+
+
 def test_saved_model_reloads_with_its_metadata(model, tmp_path):
     folder = model.save(tmp_path / "pm")
     back = load_planning_model(folder)

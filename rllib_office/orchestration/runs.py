@@ -56,11 +56,15 @@ def progress_callback(total: int, unit: str, key: str):
             return {**self.__dict__, "bar": None}
 
         def on_trial_result(self, iteration: int, trials: list, trial: Any, result: dict, **info: Any) -> None:
+            self.done[trial.trial_id] = int(result.get(key, 0))
             if self.bar is None:
                 from tqdm import tqdm
 
-                self.bar = tqdm(total=total, unit=unit, dynamic_ncols=True, smoothing=0.1)
-            self.done[trial.trial_id] = int(result.get(key, 0))
+                # The first report starts the bar where it stands (a resumed run, DAgger's
+                # planning-model data days), so the rate counts only days trained from here.
+                self.bar = tqdm(
+                    total=total, initial=sum(self.done.values()), unit=unit, dynamic_ncols=True, smoothing=0.1
+                )
             self.bar.update(max(0, sum(self.done.values()) - self.bar.n))
             cost = result.get("eval_cost_usd_per_day")
             if cost is not None and cost == cost:  # NaN: no evaluation this iteration

@@ -47,4 +47,15 @@ class PlanningEnv(OfficeEnv):
         super().__init__(scenario, **overrides)
 
     def _day_outcome(self, points: np.ndarray) -> DayOutcome:
-        return self.office.outcome(points, self.model.predict(points))
+        out = self.office.outcome(points, self.model.predict(points))
+        # Each hour is clipped to the training days' range, but an hour may be negative there
+        # (curtail_shift_2021's fixed fraction is -0.1, as published), so a day's bill is not
+        # bounded below by construction. Never seen (the lowest of 40k extreme days: $68.7);
+        # if it happens the log reward is undefined: stop rather than train SAC on NaN.
+        if not np.all(out.cost_usd > 0):
+            raise ValueError(
+                f"planning model predicts a bill of ${out.cost_usd.min():.2f} <= 0 for points "
+                f"{np.round(points[np.argmin(out.cost_usd)], 3).tolist()}: its reward is undefined; "
+                "refit the model with more data days or use neg_cost as the reward"
+            )
+        return out

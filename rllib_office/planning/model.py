@@ -3,8 +3,9 @@
 Inputs and outputs are standardized with the training days' statistics (kept as buffers, so a
 saved model carries them): without it the points (0 to 10) and the demand (about 15 to 160 Wh)
 would be fit on very different scales and the small hours would barely count. Predictions are
-clipped to the demand range of the training days, so the reward `-log(dbar . g)` of a planning
-day stays finite whatever the policy asks.
+clipped hour by hour to the demand range of the training days, so the model never extrapolates
+past what it has seen (`PlanningEnv` also refuses a predicted bill <= 0, where the log reward
+is undefined).
 
 Saved as a folder: `model.pt` (the state_dict, statistics included) and `metadata.json` (the
 config it was built from, its training report, the code version); `load_planning_model` rebuilds it.
