@@ -1,10 +1,11 @@
 """Prints a learning benchmark's tables from its run folders (scripts/bench_learning.sh, bench_dagger.sh).
 
-    python scripts/learning_table.py [--days N] ROOT [ROOT ...]
+    python scripts/learning_table.py [--days N] [--plot DIR] ROOT [ROOT ...]
 
 One row per run (each ROOT/*/summary.json), then one row per experiment: the mean and the
 standard error of the mean over its seeds. `--days N` cuts every run's day table at its first N
-real days, so runs of different lengths are compared over the same days.
+real days, so runs of different lengths are compared over the same days. `--plot DIR` draws the
+report's two figures (deployed cost and policy against real days, mean ± s.e. per experiment).
 """
 
 from __future__ import annotations
@@ -61,6 +62,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("roots", nargs="+", type=Path)
     parser.add_argument("--days", type=int, default=None, help="compare over each run's first N real days")
+    parser.add_argument("--plot", type=Path, default=None, help="write the two figures into this folder")
     args = parser.parse_args()
     folders = sorted(p.parent for root in args.roots for p in root.glob("*/summary.json"))
     if not folders:
@@ -71,6 +73,8 @@ def main() -> None:
         print()
         print(_group_table(runs).to_string())
     s = json.loads((folders[0] / "summary.json").read_text())
+    if args.plot is not None:
+        _plot(folders, args.days, args.plot)
     print(
         f"\nTOU {s['tou_usd_per_year']:,.0f} $/yr, oracle {s['oracle_usd_per_year']:,.0f} $/yr; data cost on a "
         f"trailing {s['window_days']}-day mean of the deployed cost; scenario {s['scenario']} (source: {s['source']})"
@@ -92,6 +96,26 @@ def _group_table(runs: pd.DataFrame) -> pd.DataFrame:
             row[column] = f"{v.mean():,.0f} ± {se:,.0f}"
         rows[name] = row
     return pd.DataFrame.from_dict(rows, orient="index")
+
+
+def _plot(folders: list[Path], days_cut: int | None, out: Path) -> None:
+    """The report's figures (rllib-office report) for plain run folders, one group per experiment."""
+    from rllib_office.orchestration.report_plot import plot_groups
+    from rllib_office.orchestration.report_tables import Trial
+    from rllib_office.sim.baselines import all_baselines
+
+    trials = []
+    for folder in folders:
+        s = json.loads((folder / "summary.json").read_text())
+        days, evals = pd.read_parquet(folder / "days.parquet"), pd.read_parquet(folder / "evals.parquet")
+        if days_cut is not None:
+            days, evals = days[days["day"] < days_cut], evals[evals["day"] <= days_cut]
+        trials.append(Trial(group=s["name"], kind=s["kind"], summary=s, days=days, evals=evals))
+    scenario = load_scenario(trials[0].summary["scenario"])
+    baselines = all_baselines(scenario)
+    title = "annual cost against real days"
+    for curve, name in (("deployed", "cost_vs_real_days.png"), ("policy", "policy_vs_real_days.png")):
+        print(plot_groups(trials, scenario, baselines, out / name, curve, title))
 
 
 if __name__ == "__main__":
