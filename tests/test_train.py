@@ -167,6 +167,7 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
     "overrides, field",
     [
         ({"sac": {"bogus": 1}}, "sac.bogus: unknown field"),
+        ({"online": {"real_dayz": 400}}, "online.real_dayz: unknown field; did you mean 'real_days'? allowed: "),
         ({"sac": {"batch_size": -256}}, "sac.batch_size"),
         ({"pretrain": {"dataset": "/nonexistent/dataset"}}, "pretrain.dataset"),
         ({"online": {"real_days": 205}}, "multiple of"),
