@@ -137,3 +137,17 @@ def test_registered_with_rllib():
     assert _global_registry.contains(ENV_CREATOR, ENV_ID)
     env = _global_registry.get(ENV_CREATOR, ENV_ID)({"scenario": "officelearn-2021"})
     assert env.scenario.name == "officelearn-2021"
+
+
+def test_nested_overrides_change_one_parameter_and_name_a_typo():
+    from rllib_office.sim.scenario import load_scenario
+
+    base = load_scenario("paper")
+    one = load_scenario("paper", responses={"curtail_shift": {"shift": 0.2, "fixed": 0.5}})
+    got, want = one.model_dump()["responses"], base.model_dump()["responses"]
+    assert got["curtail_shift"]["shift"] == 0.2 and got["curtail_shift"]["curtail"] == want["curtail_shift"]["curtail"]
+    assert {k: v for k, v in got.items() if k != "curtail_shift"} == {
+        k: v for k, v in want.items() if k != "curtail_shift"
+    }
+    with pytest.raises(ConfigError, match=r"responses.curtail_shift.shft: unknown field; did you mean 'shift'\?"):
+        load_scenario("paper", responses={"curtail_shift": {"shft": 0.2}})

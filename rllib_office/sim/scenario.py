@@ -24,7 +24,7 @@ from pydantic import (
     model_validator,
 )
 
-from rllib_office.config_files import read_config
+from rllib_office.config_files import deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.paths import SCENARIO_DIR
 
@@ -192,7 +192,10 @@ def _apply_overrides(data: dict[str, Any], overrides: dict[str, Any], source: st
             raise ConfigError(f"{source}: unknown override {key!r}; allowed: {', '.join(sorted(allowed))}")
         if key == "multiplier":
             continue
-        data[key] = value
+        # Nested mappings merge key by key (`responses={"curtail_shift_2021": {"shift": 0.5}}`
+        # changes one parameter), as `extends:` and `--set` do.
+        both = isinstance(value, dict) and isinstance(data.get(key), dict)
+        data[key] = deep_merge(data[key], value) if both else value
     if "multiplier" in overrides:
         active = data.get("response")
         params = data.get("responses", {}).get(active)
