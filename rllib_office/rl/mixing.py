@@ -72,6 +72,11 @@ class PlanningMixer:
         """M_i of the last blending iteration (M_1 before the first)."""
         return self.schedule.ratio(max(self.blend_iterations, 1))
 
+    @property
+    def days_billed_outside_sac(self) -> int:
+        """Real days in the day table that SAC did not deploy (the `random` data days)."""
+        return len(self._points) if self.data == "random" else 0
+
     # -- the model's data ----------------------------------------------------------------------
     def before_iteration(self, real_days: int, iteration: int, env: OfficeEnv) -> list[dict[str, Any]]:
         """Rows of real days deployed outside SAC (the `random` data days, billed as TOU), then

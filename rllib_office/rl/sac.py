@@ -206,6 +206,11 @@ class OfficeSAC(SAC):
     def _real_days(self) -> int:
         return len(self.day_log)
 
+    def _deployed_days(self) -> int:
+        """Real days SAC itself deployed (the warm-up counts these only: never planning days, nor
+        the DAgger data days billed as TOU), so every variant starts learning at the same real day."""
+        return self._real_days() - (self.mixer.days_billed_outside_sac if self.mixer is not None else 0)
+
     def _online_step(self) -> None:
         if self.mixer is not None:  # the planning model's data days and its fit, when due
             for row in self.mixer.before_iteration(self._real_days(), self.iteration, self._target_env()):
@@ -226,7 +231,7 @@ class OfficeSAC(SAC):
         if costs:
             self.metrics.log_value(DEPLOYED_COST, float(np.mean(costs)), window=1)
         planning_days = self._add_planning_days(new_days)
-        if len(self.local_replay_buffer) >= self.config.learning_starts_days:
+        if self._deployed_days() >= self.config.learning_starts_days:
             self._update_credit += self.config.updates_per_day * (new_days + planning_days)
             n_updates = int(math.floor(self._update_credit + 1e-9))
             self._update_credit -= n_updates
