@@ -158,3 +158,14 @@ def test_bad_dagger_config_fails_in_one_line_before_ray(name, overrides, field):
     with pytest.raises(ConfigError) as exc:
         load_experiment(EXPERIMENTS / name, overrides)
     assert field in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_warm_up_counts_the_real_days_sac_deployed_only(dagger_run):
+    """Learning starts once SAC itself has deployed `learning_starts_days` real days, as Online
+    SAC does: neither the planning days in the buffer nor the data days billed as TOU count."""
+    exp, run, _ = dagger_run
+    data_days, per = exp.planning_model_config().data_days, exp.online.days_per_iteration
+    trained = [bool(r.get("learners", {}).get("default_policy")) for r in _results(run)]
+    first = trained.index(True) + 1  # the first iteration (1-based) with a learner update
+    assert first * per == exp.online.learning_starts_days, (first, data_days)
+    assert all(trained[first - 1 :])
