@@ -80,7 +80,8 @@ def check_options(name: str, options: dict[str, Any]) -> dict[str, Any]:
 
 
 def random_behaviour(ctx: BehaviourContext) -> np.ndarray:
-    """Uniform actions over the action space: the paper's random pretraining data."""
+    """Uniform actions over the action space (the paper does not say which behaviour policy made its
+    768,000 transitions; uniform random is this suite's default, `sac` the other choice)."""
     space = ctx.env.action_space
     return ctx.rng.uniform(space.low, space.high, (ctx.days, *space.shape)).astype(space.dtype)
 

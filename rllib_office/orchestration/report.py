@@ -71,8 +71,10 @@ def _paper_text(fig: dict[str, Any]) -> str:
         parts.append(f"data cost ≈ {fig['data_cost_days']:,} days")
     if "converged_usd_per_year" in fig:
         parts.append(f"converged ≈ ${fig['converged_usd_per_year']:,}/yr")
-    if fig.get("note"):
-        parts.append(fig["note"])
+    if "savings_usd_per_day" in fig:
+        parts.append(f"saves ≈ ${fig['savings_usd_per_day']}/day against Flat")
+    if fig.get("quote"):
+        parts.append(" ".join(fig["quote"].split()) + f" ({fig['where']})")
     return "; ".join(parts)
 
 
@@ -101,7 +103,7 @@ def results_markdown(trials: list[Trial], sweep: Sweep, figures: dict[str, Any],
     for name, b in baselines.items():
         cells = {"converged_usd_per_year": f"{b.usd_per_year:,.0f}", "co2_kg_per_year": f"{b.co2_kg_per_year:,.0f}"}
         lines.append(f"| {name.upper()} | | " + " | ".join(cells.get(k, "") for k, _, _ in COLUMNS) + " | |")
-    lines += ["", f'The paper\'s figures: {source}; experiments.md, "What the paper reported".']
+    lines += ["", f"The paper's figures: {source}, quoted from its text in tune_configs/paper_reported.yaml."]
     return "\n".join(lines) + "\n"
 
 
