@@ -169,3 +169,21 @@ def test_warm_up_counts_the_real_days_sac_deployed_only(dagger_run):
     first = trained.index(True) + 1  # the first iteration (1-based) with a learner update
     assert first * per == exp.online.learning_starts_days, (first, data_days)
     assert all(trained[first - 1 :])
+
+
+def test_data_days_are_accounted_as_billed_and_as_they_really_cost(dagger_run):
+    """DAgger's random data days are billed as TOU in the day table (the paper's assumption); the
+    summary also carries what their random points really cost on the target office."""
+    from rllib_office.planning.fit import data_days
+    from rllib_office.sim.office import Office
+
+    exp, _, summary = dagger_run
+    account = summary["data_days_account"]
+    n = exp.planning_model_config().data_days
+    assert account["data_days"] == n
+    assert account["data_days_billed_usd"] == pytest.approx(n * summary["tou_usd_per_day"])
+    office = Office(load_scenario(exp.scenario))
+    points, _ = data_days(exp.planning_model_config(), office)
+    real = office.evaluate(points).cost_usd  # the simulator's bill of those very points
+    assert account["data_days_real_usd"] == pytest.approx(real.sum())
+    assert account["data_days_real_usd"] > account["data_days_billed_usd"]  # random points cost more than TOU

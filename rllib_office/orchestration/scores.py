@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rllib_office.orchestration.experiment import Experiment
+from rllib_office.orchestration.experiment import PLANNING_DATA, Experiment
 from rllib_office.sim.baselines import all_baselines
 from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
 from rllib_office.sim.scenario import Scenario, load_scenario
@@ -36,6 +36,26 @@ def data_cost_days(cost: np.ndarray, tou_usd_per_day: float, window: int) -> int
 
 def _annual(scenario: Scenario, usd_per_day: float | None) -> float | None:
     return None if usd_per_day is None else float(annual_cost_usd(usd_per_day, scenario, True))
+
+
+def data_days_account(exp: Experiment, scenario: Scenario, tou_usd_per_day: float) -> dict[str, float]:
+    """What DAgger's random planning-model data days cost: as billed (TOU, the paper's assumption)
+    and at what their random points really cost on the target office (the same seeded days the
+    model was fit on), in $ over those days and as $/yr."""
+    from rllib_office.planning.fit import data_days
+    from rllib_office.sim.office import Office
+
+    office = Office(scenario)
+    points, demand = data_days(exp.planning_model_config(), office)
+    real = office.outcome(points, demand).cost_usd
+    n = len(real)
+    return {
+        "data_days": n,
+        "data_days_billed_usd": tou_usd_per_day * n,
+        "data_days_billed_usd_per_year": _annual(scenario, tou_usd_per_day),
+        "data_days_real_usd": float(real.sum()),
+        "data_days_real_usd_per_year": _annual(scenario, float(real.mean())),
+    }
 
 
 def summarize(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_s: float) -> dict[str, Any]:
@@ -77,6 +97,8 @@ def summarize(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_
                 "final_co2_kg_per_year": float(annual_co2_kg(days["co2_kg"].to_numpy()[-w:].mean(), scenario)),
             }
         )
+    if exp.planning is not None and PLANNING_DATA[exp.kind] == "random":
+        out["data_days_account"] = data_days_account(exp, scenario, tou)
     if len(evals):
         e = evals["cost_usd"].to_numpy(float)
         out.update(
