@@ -244,6 +244,19 @@ def report(
     typer.echo(f"report in {out}")
 
 
+@app.command()
+@user_errors
+def export(
+    sweep_dir: Path = typer.Argument(..., help="A finished sweep folder (rllib-office sweep --out)."),
+    dest: Path = typer.Argument(..., help="Where to keep its tables, e.g. docs/results/NAME."),
+) -> None:
+    """Copy a sweep's tables and summaries (no checkpoints) so `rllib-office report DEST` regenerates its report."""
+    from rllib_office.orchestration.export import export_tables
+
+    trials = export_tables(sweep_dir, dest)
+    typer.echo(f"{len(trials)} trials' tables in {dest}; rllib-office report {dest} regenerates the report")
+
+
 @app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
 @user_errors
 def submit(

@@ -181,3 +181,16 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
         if t["trial"] in finished_before:
             assert len(rows) == finished_before[t["trial"]]  # a finished trial is not run again
     assert len(finished_before) == 1
+
+
+def test_exported_tables_regenerate_the_same_report(smoke_sweep, tmp_path):
+    """`rllib-office export` keeps what the report reads and no checkpoint; the report of the copy
+    is the report of the sweep, to the character."""
+    from rllib_office.orchestration.export import export_tables
+    from rllib_office.orchestration.report import build_report
+
+    original = (build_report(smoke_sweep) / "results.md").read_text()
+    dest = tmp_path / "kept"
+    export_tables(smoke_sweep, dest)
+    assert not list(dest.rglob("checkpoint_*")) and not list(dest.rglob("*.pkl"))
+    assert (build_report(dest) / "results.md").read_text() == original
