@@ -15,7 +15,7 @@ from typing import Any
 
 import typer
 
-from rllib_office.errors import ConfigError
+from rllib_office.errors import ConfigError, RunIncomplete
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__.splitlines()[0])
 bench_app = typer.Typer(no_args_is_help=True, help="Benchmarks that print figures (never timed tests).")
@@ -32,6 +32,9 @@ def user_errors(fn: Callable[..., Any]) -> Callable[..., Any]:
         except ConfigError as exc:
             typer.echo(f"rllib-office: error: {exc}", err=True)
             raise typer.Exit(2) from None
+        except RunIncomplete as exc:
+            typer.echo(f"rllib-office: incomplete: {exc}", err=True)
+            raise typer.Exit(1) from None
 
     return wrapper
 

@@ -15,6 +15,11 @@ class ConfigError(ValueError):
     """A user's config, override, dataset or input is invalid; the message is one line."""
 
 
+class RunIncomplete(RuntimeError):
+    """A run or sweep stopped before its end (Ctrl-C, an errored trial): the same command, or
+    `--resume` for a sweep, continues it. Nothing of it is summarized as finished."""
+
+
 def format_validation_error(source: str, exc: Exception, model: type | None = None) -> str:
     """One line from a pydantic ValidationError: `source: field.path: message (got value)`.
 

@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from rllib_office.errors import ConfigError
+from rllib_office.errors import ConfigError, RunIncomplete
 from rllib_office.orchestration.experiment import Experiment
 
 SUMMARY = "summary.json"
@@ -118,6 +118,11 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     result = results[0]
     if result.error:
         raise result.error
+    reached = int(result.metrics.get(s.key, 0)) if result.metrics else 0
+    if reached < s.stop_at:  # Tune returns from fit() on Ctrl-C too: this run is not finished
+        raise RunIncomplete(
+            f"{out}: stopped at {s.key} {reached:,} of {s.stop_at:,}; run the same command again to resume"
+        )
     ckpt = Path(result.checkpoint.path)
     wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
     checkpoints = sorted(str(Path(c.path)) for c, _ in result.best_checkpoints) if result.best_checkpoints else []

@@ -20,14 +20,14 @@ import json
 from pathlib import Path
 from typing import Any
 
-from rllib_office.errors import ConfigError
+from rllib_office.errors import ConfigError, RunIncomplete
 from rllib_office.orchestration.sweep_config import PRETRAIN_CHECKPOINT, SEED, ResolvedSweep
 
 SWEEP_FILE, TRIALS_FILE = "sweep.json", "trials.json"
 TRIAL_FILE = "trial.json"  # in each trial folder: its label, group and parameters
 
 
-class SweepIncomplete(RuntimeError):
+class SweepIncomplete(RunIncomplete):
     """Some trials errored or were interrupted (Ctrl-C): `--resume` continues them."""
 
 
