@@ -167,17 +167,23 @@ def bench_learner_cmd(
 @user_errors
 def bench_env_cmd(
     days: int = typer.Option(50_000, min=1000, help="Steps per scenario."),
+    scenario: list[str] = typer.Option(
+        ["paper", "officelearn-2021", "officelearn-2021-noisy", "mixed-office", "officelearn-2021-rtp"],
+        "--scenario",
+        "-s",
+        help="Scenario name or YAML path (repeat the option for several).",
+    ),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
-    """Days per second of env.step for the 500-person `paper` office and `officelearn-2021`."""
+    """Days per second of env.step: the paper's offices and the harder ones (docs/offices.md)."""
     from rllib_office.orchestration.bench_env import bench_env
 
-    results = [bench_env(name, days) for name in ("paper", "officelearn-2021")]
+    results = [bench_env(name, days) for name in scenario]
     if as_json:
         typer.echo(json.dumps({r.scenario: {"people": r.people, "days_per_s": r.days_per_s} for r in results}))
         return
     for r in results:
-        typer.echo(f"{r.scenario:<18} {r.people:>4} people  {r.days_per_s:>10,.0f} days/s  ({r.days} days)")
+        typer.echo(f"{r.scenario:<24} {r.people:>4} people  {r.days_per_s:>10,.0f} days/s  ({r.days} days)")
 
 
 # -- bench dataset (rllib_office.data) -------------------------------------------------------------

@@ -87,6 +87,9 @@ class DatasetConfig(_Frozen):
     shuffle: bool = True  # interleave a shard's rows, so every file mixes variants and responses
     behaviour: BehaviourSpec
     seed: int = Field(ge=0)
+    # A scenario with a tariff catalogue (officelearn-2021-rtp): each variant draws one profile of
+    # its own from the catalogue's ranges (a seed from the variant's parameter stream).
+    tariff_per_variant: bool = False
 
     @field_validator("behaviour", mode="before")
     @classmethod
@@ -131,6 +134,22 @@ def check_against_scenario(config: DatasetConfig, source: str) -> Scenario:
         raise ConfigError(
             f"{source}: scenario {base.name!r} has episode_days {base.episode_days}; "
             "datasets hold one-day episodes (episode_days: 1)"
+        )
+    if base.noise is not None:
+        raise ConfigError(
+            f"{source}: scenario {base.name!r} has noisy workers; datasets hold deterministic days "
+            "(use its noiseless office, e.g. officelearn-2021)"
+        )
+    many = base.tariffs is not None and base.tariffs.profiles > 1
+    if many and not config.tariff_per_variant:
+        raise ConfigError(
+            f"{source}: scenario {base.name!r} draws each day's tariff from {base.tariffs.profiles} profiles; "
+            "datasets hold one tariff per variant: set tariff_per_variant: true"
+        )
+    if config.tariff_per_variant and base.tariffs is None:
+        raise ConfigError(
+            f"{source}: tariff_per_variant: scenario {base.name!r} has a fixed tariff; "
+            "it needs a scenario with `tariffs` (e.g. officelearn-2021-rtp)"
         )
     unsupported = sorted(set(base.observation) - OUTCOME_FREE_OBSERVATIONS)
     if unsupported:

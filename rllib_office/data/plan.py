@@ -34,19 +34,27 @@ class Variant:
     response: str
     days: int
     params: dict[str, float] = field(default_factory=dict)  # the randomized parameters' values
+    tariff_seed: int | None = None  # `tariff_per_variant`: the seed of this variant's one profile
 
     def overrides(self) -> dict[str, Any]:
-        return {"response": self.response, **self.params}
+        out: dict[str, Any] = {"response": self.response, **self.params}
+        if self.tariff_seed is not None:  # a catalogue of one profile, drawn from the scenario's ranges
+            out["tariffs"] = {"profiles": 1, "catalogue_seed": self.tariff_seed}
+        return out
 
     def scenario(self, base: Scenario) -> Scenario:
         return load_scenario(base, **self.overrides())
 
     def as_dict(self) -> dict[str, Any]:
-        return {"variant": self.index, "response": self.response, "days": self.days, "params": self.params}
+        d = {"variant": self.index, "response": self.response, "days": self.days, "params": self.params}
+        if self.tariff_seed is not None:
+            d["tariff_seed"] = self.tariff_seed
+        return d
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> Variant:
-        return cls(int(d["variant"]), str(d["response"]), int(d["days"]), dict(d["params"]))
+        seed = d.get("tariff_seed")
+        return cls(int(d["variant"]), str(d["response"]), int(d["days"]), dict(d["params"]), seed)
 
 
 def plan_variants(config: DatasetConfig, base: Scenario) -> list[Variant]:
@@ -61,8 +69,9 @@ def plan_variants(config: DatasetConfig, base: Scenario) -> list[Variant]:
             index = len(variants)
             rng = stream(config.seed, PARAMS_STREAM, index)
             params = {name: float(rng.uniform(d.low, d.high)) for name, d in config.randomize.items()}
+            tariff_seed = int(rng.integers(2**31)) if config.tariff_per_variant else None
             days = min(config.days_per_variant, count - k * config.days_per_variant)
-            variant = Variant(index, response, days, params)
+            variant = Variant(index, response, days, params, tariff_seed)
             variant.scenario(base)  # a ConfigError now rather than inside a worker
             variants.append(variant)
     return variants

@@ -40,17 +40,22 @@ class OfficeEnv(gym.Env):
     `neg_cost` (see `rllib_office.sim.office._day_figures`).
 
     ## Starting State / Episode End
-    Deterministic office; an episode is `episode_days` days (1, as in the paper), then terminated.
+    An episode is `episode_days` days (1, as in the paper), then terminated. The paper's offices
+    are deterministic; a scenario's `noise` draws each day's workers, and its `tariffs` catalogue
+    each day's tariff (at reset, and after every step for the next day), all from the env's
+    generator seeded by `reset(seed=...)`: the same seed gives the same days.
 
     ## Info
-    `points`, `demand_wh`, `energy_kwh`, `cost_usd`, `co2_kg`, `penalty`, `day`.
+    `points`, `demand_wh`, `energy_kwh`, `cost_usd`, `co2_kg`, `penalty`, `day`, `profile` (the
+    index of the day's tariff in the catalogue; 0 for a fixed tariff).
 
     ## Arguments
     `scenario` (a shipped name, a YAML path or a Scenario) and keyword overrides of any scenario
     field, e.g. `response="linear", multiplier=5, people=20`.
 
     ## Version History
-    - v0: first version (scenarios `paper` and `officelearn-2021`).
+    - v0: first version (scenarios `paper` and `officelearn-2021`); the harder offices
+      (`officelearn-2021-noisy`, `mixed-office`, `officelearn-2021-rtp`) add noise and prices.
     """
 
     metadata: dict[str, Any] = {"render_modes": []}
@@ -58,8 +63,9 @@ class OfficeEnv(gym.Env):
     def __init__(self, scenario: str | Scenario = "paper", **overrides: Any) -> None:
         self.scenario = load_scenario(scenario, **overrides)
         self.office = Office(self.scenario)
+        self._catalogue = self.scenario.tariff_catalogue
         highs = {
-            "price": np.full(HOURS, self.scenario.tariff.max()),
+            "price": np.full(HOURS, self.scenario.price_high),
             "prev_demand": np.full(HOURS, PREV_DEMAND_MAX),
             "round_day": np.array([float(self.scenario.episode_days)]),
         }
@@ -67,9 +73,16 @@ class OfficeEnv(gym.Env):
         high = high.astype(np.float32)
         self.observation_space = spaces.Box(np.zeros_like(high), high, dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (HOURS,), np.float32)
-        self._price_obs = self.scenario.tariff.astype(np.float32)
+        self._profile = 0
+        self._price_obs = self._catalogue[0].astype(np.float32)
         self._day = 0
         self._prev_demand = np.ones(HOURS)
+
+    def _draw_profile(self) -> None:
+        """The next day's tariff, uniformly from the catalogue (nothing to draw for a fixed one)."""
+        if len(self._catalogue) > 1:
+            self._profile = int(self.np_random.integers(len(self._catalogue)))
+            self._price_obs = self._catalogue[self._profile].astype(np.float32)
 
     def _get_obs(self) -> np.ndarray:
         if self.scenario.observation == ("price",):
@@ -77,7 +90,7 @@ class OfficeEnv(gym.Env):
         chunks = []
         for part in self.scenario.observation:
             if part == "price":
-                chunks.append(self.scenario.tariff)
+                chunks.append(self._catalogue[self._profile])
             elif part == "prev_demand":
                 chunks.append(self._prev_demand)
             else:
@@ -90,11 +103,17 @@ class OfficeEnv(gym.Env):
             raise ConfigError(f"reset: unknown options {sorted(options)}; this env takes none")
         self._day = 0
         self._prev_demand = np.ones(HOURS)
+        self._draw_profile()
         return self._get_obs(), {}
 
     def _day_outcome(self, points: np.ndarray) -> DayOutcome:
-        """The day's outcome for points (1, 10): the simulator's (the planning env predicts it)."""
-        return self.office.evaluate(points)
+        """The day's outcome for points (1, 10): the simulator's (the planning env predicts it).
+
+        A noisy office draws the day's workers from the env's generator; the day's tariff is the
+        catalogue's profile shown in the observation."""
+        rng = self.np_random if self.scenario.noise is not None else None
+        tariff = self._catalogue[self._profile] if self.scenario.tariffs is not None else None
+        return self.office.evaluate(points, rng=rng, tariff=tariff)
 
     def step(self, action: np.ndarray):
         a = np.asarray(action)
@@ -110,8 +129,10 @@ class OfficeEnv(gym.Env):
             "co2_kg": out.co2_kg.item(),
             "penalty": out.penalty.item(),
             "day": self._day,
+            "profile": self._profile,
         }
         self._prev_demand = demand / self.scenario.baseline
         self._day += 1
+        self._draw_profile()
         terminated = self._day >= self.scenario.episode_days
         return self._get_obs(), out.reward.item(), terminated, False, info

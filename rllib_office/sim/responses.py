@@ -30,22 +30,49 @@ class Workers:
     floor: np.ndarray
     ceiling: np.ndarray
     weight: np.ndarray
+    # A mixed office only: each row's multiplier (U,), and per response type its rows (a slice)
+    # and those rows as Workers, built once so a step does not slice.
+    multiplier: np.ndarray | None = None
+    groups: tuple[tuple[str, slice, Workers], ...] = ()
+
+    def person_rows(self, people: int) -> np.ndarray:
+        """(people,) the row of each person: all row 0 when identical workers share one row."""
+        return np.zeros(people, dtype=np.int64) if self.baseline.shape[0] == 1 else np.arange(people)
 
 
 def make_workers(scenario: Scenario) -> Workers:
-    """Draw the office's workers (a lognormal scale of the baseline each when heterogeneous)."""
+    """Draw the office's workers (a lognormal scale of the baseline each when heterogeneous).
+
+    A mixed office (one row per worker) then draws each worker's multiplier from the same
+    generator, after the baselines, so its baselines are those of the same unmixed office.
+    """
     base = scenario.baseline[None, :].copy()
+    rng = np.random.default_rng(scenario.people_seed)
     if scenario.heterogeneity_sd > 0:
-        rng = np.random.default_rng(scenario.people_seed)
         sd = scenario.heterogeneity_sd
         base = base * rng.lognormal(mean=-0.5 * sd**2, sigma=sd, size=(scenario.people, 1))
+    multiplier = None
+    if scenario.mix is not None:
+        base = np.broadcast_to(base, (scenario.people, HOURS)).copy()
+        multiplier = rng.uniform(scenario.mix.multiplier_low, scenario.mix.multiplier_high, scenario.people)
     lo, hi = base.min(axis=1), base.max(axis=1)
-    return Workers(
+    w = Workers(
         baseline=base,
         floor=lo + scenario.floor_fraction * (hi - lo),
         ceiling=lo + scenario.ceiling_fraction * (hi - lo),
         weight=np.full(base.shape[0], 1.0 / base.shape[0]),
+        multiplier=multiplier,
     )
+    if scenario.mix is None:
+        return w
+    start, groups = 0, []
+    for name, n in scenario.mix.counts(scenario.people).items():
+        rows = slice(start, start + n)
+        groups.append(
+            (name, rows, Workers(w.baseline[rows], w.floor[rows], w.ceiling[rows], w.weight[rows], multiplier[rows]))
+        )
+        start += n
+    return Workers(w.baseline, w.floor, w.ceiling, w.weight, multiplier, tuple(groups))
 
 
 # -- deterministic models ------------------------------------------------------------------------
@@ -94,6 +121,70 @@ def _deterministic(kind, p, b, floor, ceiling, m):
                 for h in range(hours):
                     unit = (o[h] - lo) / span if span > 0 else 0.0
                     out[i, j, h] = floor[j] + unit * (ceiling[j] - floor[j])
+    return out
+
+
+@njit(cache=True)
+def _deterministic_each(kind, p, b, floor, ceiling, m):
+    """`_deterministic` with a multiplier per worker m (U,): the mixed office's workers.
+
+    The effect is a worker's scale times one shape per day (m for linear and sinusoidal, m^3 for
+    threshold_exp_2021, whose above-its-mean mask does not depend on m > 0), so each day's shape
+    is computed once for all workers.
+    """
+    n, u, hours = p.shape[0], b.shape[0], p.shape[1]
+    out = np.empty((n, u, hours))
+    o = np.empty(hours)
+    for i in range(n):
+        shape = _effect(kind, p[i], 1.0)
+        for j in range(u):
+            if kind == _THRESHOLD_EXP:
+                scale = 1.0
+            elif kind == _THRESHOLD_EXP_2021:
+                scale = m[j] ** 3
+            else:
+                scale = m[j]
+            lo, hi = np.inf, -np.inf
+            for h in range(hours):
+                o[h] = b[j, h] - scale * shape[h]
+                lo, hi = min(lo, o[h]), max(hi, o[h])
+            if kind < _LINEAR_2021:
+                for h in range(hours):
+                    out[i, j, h] = min(max(o[h], floor[j]), ceiling[j])
+            else:
+                span = hi - lo
+                for h in range(hours):
+                    unit = (o[h] - lo) / span if span > 0 else 0.0
+                    out[i, j, h] = floor[j] + unit * (ceiling[j] - floor[j])
+    return out
+
+
+@njit(cache=True)
+def weighted_mean(d, weight):
+    """sum_u weight[u] d[:, u, :] (N, 10): the mean worker of many distinct ones, in one pass."""
+    n, u, hours = d.shape
+    out = np.zeros((n, hours))
+    for i in range(n):
+        for j in range(u):
+            for h in range(hours):
+                out[i, h] += weight[j] * d[i, j, h]
+    return out
+
+
+@njit(cache=True)
+def noisy_mean(d, b, rows, ignore, scale):
+    """The realized mean worker (N, 10): person j is its row's response d (N, U, 10), or its
+    baseline b (U, 10) on a day it ignores the points; times its hourly noise scale (N, P, 10)."""
+    n, people, hours = ignore.shape[0], ignore.shape[1], d.shape[2]
+    out = np.zeros((n, hours))
+    for i in range(n):
+        for j in range(people):
+            r = rows[j]
+            for h in range(hours):
+                x = b[r, h] if ignore[i, j] else d[i, r, h]
+                out[i, h] += scale[i, j, h] * x
+        for h in range(hours):
+            out[i, h] /= people
     return out
 
 
@@ -173,22 +264,34 @@ _DETERMINISTIC_KIND = {
 DETERMINISTIC = frozenset(_DETERMINISTIC_KIND)
 
 
+def _single_fn(name: str, params: object, per_worker: bool) -> ResponseFn:
+    """One response model, its parameters bound; per_worker: the multipliers are the workers'."""
+    if isinstance(params, CurtailShiftParams):
+        table = window_table(params.shift_window, nearest_first=name == "curtail_shift")
+        c, paper = params, name == "curtail_shift"
+        return lambda p, w: _curtail_shift(p, w.baseline, c.fixed, c.curtail, c.shift, c.curtail_hours, table, paper)
+    kind = _DETERMINISTIC_KIND[name]
+    if per_worker:
+        return lambda p, w: _deterministic_each(kind, p, w.baseline, w.floor, w.ceiling, w.multiplier)
+    m = float(getattr(params, "multiplier", 0.0))
+    return lambda p, w: _deterministic(kind, p, w.baseline, w.floor, w.ceiling, m)
+
+
+def _mixed_fn(scenario: Scenario) -> ResponseFn:
+    """The mixed office: each type's rows by its model (curtail_shift parameters from `responses`)."""
+    fns = {name: _single_fn(name, getattr(scenario.responses, name), True) for name in scenario.mix.shares}
+
+    def respond_mixed(p: np.ndarray, w: Workers) -> np.ndarray:
+        out = np.empty((p.shape[0], w.baseline.shape[0], HOURS))
+        for name, rows, sub in w.groups:
+            out[:, rows] = fns[name](p, sub)
+        return out
+
+    return respond_mixed
+
+
 def response_fn(scenario: Scenario) -> ResponseFn:
     """The active response model of a scenario, its parameters bound: (p, workers) -> demand."""
-    name, params = scenario.response, scenario.response_params
-    if isinstance(params, CurtailShiftParams):
-        paper = name == "curtail_shift"
-        table = window_table(params.shift_window, nearest_first=paper)
-        c = params
-
-        def respond(p: np.ndarray, w: Workers) -> np.ndarray:
-            return _curtail_shift(p, w.baseline, c.fixed, c.curtail, c.shift, c.curtail_hours, table, paper)
-
-        return respond
-    kind = _DETERMINISTIC_KIND[name]
-    m = float(getattr(params, "multiplier", 0.0))
-
-    def respond_deterministic(p: np.ndarray, w: Workers) -> np.ndarray:
-        return _deterministic(kind, p, w.baseline, w.floor, w.ceiling, m)
-
-    return respond_deterministic
+    if scenario.response == "mixed":
+        return _mixed_fn(scenario)
+    return _single_fn(scenario.response, scenario.response_params, per_worker=False)

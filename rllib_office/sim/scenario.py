@@ -105,6 +105,96 @@ def _readonly(values: list[float]) -> np.ndarray:
     return a
 
 
+class NoiseParams(_Frozen):
+    """Day-to-day noise of each worker (office-env.md, "Harder offices": officelearn-2021-noisy).
+
+    Each day each worker ignores the points with probability `ignore_probability` (its demand
+    that day is its baseline), else follows its response; then every hour of every worker is
+    multiplied by `exp(sigma z - sigma^2 / 2)`, z ~ N(0, 1), whose mean is 1.
+    """
+
+    ignore_probability: float = Field(ge=0.0, le=1.0, allow_inf_nan=False)
+    sigma: float = Field(ge=0.0, allow_inf_nan=False)
+
+
+class WorkerMix(_Frozen):
+    """A mixed office (`response: mixed`): response types by share, a multiplier per worker.
+
+    The office's `people` split by largest remainder of the shares, in the order listed; every
+    worker draws its multiplier uniformly in [multiplier_low, multiplier_high] from `people_seed`
+    (curtail_shift workers have no multiplier; theirs is drawn and unused, so the draws of the
+    others do not depend on where they are listed).
+    """
+
+    shares: dict[ResponseName, float]
+    multiplier_low: float = Field(ge=0.0, allow_inf_nan=False)
+    multiplier_high: float = Field(ge=0.0, allow_inf_nan=False)
+
+    @field_validator("shares")
+    @classmethod
+    def _shares(cls, v: dict[str, float]) -> dict[str, float]:
+        if not v or not all(math.isfinite(s) and s > 0 for s in v.values()):
+            raise ValueError("shares: name one or more response types, each with a finite share > 0")
+        return v
+
+    @model_validator(mode="after")
+    def _ordered(self) -> WorkerMix:
+        if self.multiplier_low > self.multiplier_high:
+            raise ValueError(f"multiplier_low ({self.multiplier_low}) exceeds multiplier_high ({self.multiplier_high})")
+        return self
+
+    def counts(self, people: int) -> dict[str, int]:
+        """Workers per response type: shares rounded by largest remainder, summing to `people`."""
+        total = sum(self.shares.values())
+        exact = {r: people * s / total for r, s in self.shares.items()}
+        counts = {r: math.floor(x) for r, x in exact.items()}
+        for r in sorted(exact, key=lambda r: counts[r] - exact[r])[: people - sum(counts.values())]:
+            counts[r] += 1
+        return counts
+
+
+class TariffCatalogue(_Frozen):
+    """Real-time prices (officelearn-2021-rtp): `profiles` day tariffs drawn once from `catalogue_seed`.
+
+    Profile k: off-peak price uniform in `offpeak_usd_per_kwh`, and `peak_hours` hours from a
+    start drawn uniformly from `peak_starts` at a peak price uniform in `peak_usd_per_kwh`.
+    Each day the env draws one profile uniformly from its seeded generator.
+    """
+
+    profiles: int = Field(ge=1)
+    catalogue_seed: int
+    peak_hours: int = Field(ge=1, le=HOURS)
+    peak_starts: list[int] = Field(min_length=1)
+    offpeak_usd_per_kwh: tuple[float, float]
+    peak_usd_per_kwh: tuple[float, float]
+
+    @field_validator("offpeak_usd_per_kwh", "peak_usd_per_kwh")
+    @classmethod
+    def _range(cls, v: tuple[float, float], info: ValidationInfo) -> tuple[float, float]:
+        if not (math.isfinite(v[0]) and math.isfinite(v[1]) and 0 < v[0] <= v[1]):
+            raise ValueError(f"{info.field_name} must be [low, high] with 0 < low <= high (got {list(v)})")
+        return v
+
+    @model_validator(mode="after")
+    def _starts_fit(self) -> TariffCatalogue:
+        bad = [s for s in self.peak_starts if not 0 <= s <= HOURS - self.peak_hours]
+        if bad:
+            raise ValueError(
+                f"peak_starts {bad}: no room for a {self.peak_hours}-hour peak; allowed 0..{HOURS - self.peak_hours}"
+            )
+        return self
+
+    def draw(self) -> np.ndarray:
+        """The catalogue (profiles, 10) in $/kWh: per profile a start, an off-peak and a peak price."""
+        rng = np.random.default_rng(self.catalogue_seed)
+        out = np.empty((self.profiles, HOURS))
+        for k in range(self.profiles):
+            start = int(rng.choice(self.peak_starts))
+            out[k] = rng.uniform(*self.offpeak_usd_per_kwh)
+            out[k, start : start + self.peak_hours] = rng.uniform(*self.peak_usd_per_kwh)
+        return out
+
+
 class Scenario(_Frozen):
     """One office: who works there, what they pay, how they respond, how the controller is scored."""
 
@@ -118,9 +208,9 @@ class Scenario(_Frozen):
     baseline_wh: list[float]
     floor_fraction: float = Field(ge=0.0, le=1.0)
     ceiling_fraction: float = Field(ge=0.0, le=1.0)
-    tariff_usd_per_kwh: list[float]
+    tariff_usd_per_kwh: list[float] | None  # None when `tariffs` draws each day's tariff
     points_max: float = Field(gt=0.0, allow_inf_nan=False)
-    response: ResponseName
+    response: ResponseName | Literal["mixed"]  # mixed: the workers follow `mix`
     responses: Responses
     reward: RewardName
     penalty_lambda: float = Field(ge=0.0, allow_inf_nan=False)
@@ -130,10 +220,16 @@ class Scenario(_Frozen):
     carbon_lb_per_kwh: float = Field(ge=0.0, allow_inf_nan=False)
     observation: tuple[ObservationPart, ...] = ("price",)
     episode_days: int = Field(ge=1)
+    # The harder offices (office-env.md, "Harder offices"); None in the paper's offices.
+    noise: NoiseParams | None = None
+    mix: WorkerMix | None = None
+    tariffs: TariffCatalogue | None = None
 
     @field_validator("baseline_wh", "tariff_usd_per_kwh")
     @classmethod
-    def _hourly_positive(cls, v: list[float], info: ValidationInfo) -> list[float]:
+    def _hourly_positive(cls, v: list[float] | None, info: ValidationInfo) -> list[float] | None:
+        if v is None:
+            return v
         if len(v) != HOURS:
             raise ValueError(f"{info.field_name} needs {HOURS} hourly values (got {len(v)})")
         if not all(math.isfinite(x) and x > 0 for x in v):
@@ -155,6 +251,18 @@ class Scenario(_Frozen):
             )
         return self
 
+    @model_validator(mode="after")
+    def _one_tariff_source(self) -> Scenario:
+        if (self.tariff_usd_per_kwh is None) == (self.tariffs is None):
+            raise ValueError("give exactly one of tariff_usd_per_kwh (a fixed tariff) and tariffs (a catalogue)")
+        return self
+
+    @model_validator(mode="after")
+    def _mix_with_mixed(self) -> Scenario:
+        if (self.response == "mixed") != (self.mix is not None):
+            raise ValueError("response: mixed needs a `mix`, and a `mix` needs response: mixed")
+        return self
+
     # -- derived views (never stored twice) -------------------------------------------------
     @cached_property
     def baseline(self) -> np.ndarray:
@@ -162,10 +270,34 @@ class Scenario(_Frozen):
 
     @cached_property
     def tariff(self) -> np.ndarray:
+        """The fixed tariff; a scenario with a catalogue has none (use `tariff_catalogue`)."""
+        if self.tariff_usd_per_kwh is None:
+            raise ConfigError(
+                f"scenario {self.name!r}: draws each day's tariff from `tariffs`; it has no single tariff_usd_per_kwh"
+            )
         return _readonly(self.tariff_usd_per_kwh)
+
+    @cached_property
+    def tariff_catalogue(self) -> np.ndarray:
+        """Every tariff a day can have (K, 10): the catalogue, or the fixed tariff as K = 1."""
+        if self.tariffs is None:
+            return _readonly([self.tariff_usd_per_kwh])
+        cat = self.tariffs.draw()
+        cat.flags.writeable = False
+        return cat
+
+    @property
+    def price_high(self) -> float:
+        """The highest price a day can have: the observation's bound (a catalogue's whole range,
+        so every catalogue drawn from the same ranges has the same observation space)."""
+        if self.tariffs is None:
+            return float(self.tariff.max())
+        return float(max(self.tariffs.peak_usd_per_kwh[1], self.tariffs.offpeak_usd_per_kwh[1]))
 
     @property
     def response_params(self) -> BaseModel:
+        if self.response == "mixed":
+            raise ConfigError(f"scenario {self.name!r}: response 'mixed' has per-worker parameters (see `mix`)")
         return getattr(self.responses, self.response)
 
     @property
