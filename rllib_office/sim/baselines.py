@@ -104,7 +104,7 @@ class OracleSettings:
     restarts: int = 16
     seed: int = 0
     maxfev: int = 4000
-    cma_restarts: int = 8  # the mixed office: CMA-ES runs, population doubling each (IPOP)
+    cma_restarts: int = 6  # the mixed office: CMA-ES runs, population doubling each (IPOP)
     cma_generations: int = 300  # at most, per run
     realized_days: int = 20_000  # a noisy office: seeded days behind each realized figure
 
@@ -159,45 +159,58 @@ def _continuous(office: Office, settings: OracleSettings) -> tuple[np.ndarray, f
     return best_p, best_cost, info
 
 
-def _cma(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, dict[str, Any]]:
-    """CMA-ES with restarts (IPOP: each run doubles the population) on the day's cost.
-
-    Runs start at TOU, the flat signal, then random means; each run's population is evaluated in
-    one batched `Office.evaluate`. The best found with half the runs is reported beside the best
-    with all, and a final run with twice the last population checks that more search does not help.
-    """
+def _cma_run(office: Office, mean: np.ndarray, sigma: float, population: int, seed: int, generations: int):
+    """One CMA-ES run in [0, points_max]^10, a population per batched `Office.evaluate`:
+    (best points, best cost, evaluations)."""
     from cmaes import CMA
 
+    pmax = office.scenario.points_max
+    es = CMA(mean=mean, sigma=sigma, bounds=np.tile([0.0, pmax], (HOURS, 1)), seed=seed, population_size=population)
+    best_cost, best_p, evals = math.inf, mean, 0
+    for _ in range(generations):
+        xs = np.array([es.ask() for _ in range(es.population_size)])
+        cost = office.cost_per_day(xs)
+        evals += len(xs)
+        es.tell(list(zip(xs, cost, strict=True)))
+        i = int(np.argmin(cost))
+        if cost[i] < best_cost:
+            best_cost, best_p = float(cost[i]), xs[i].copy()
+        if es.should_stop():
+            break
+    return best_p, best_cost, evals
+
+
+def _cma(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, dict[str, Any]]:
+    """CMA-ES with restarts: IPOP (each run doubles the population), each run polished by a
+    local run (sigma points_max / 50) from its best.
+
+    Runs start at TOU, the flat signal, then random means. The best found with half the runs is
+    reported beside the best with all, so a reader sees whether more search helps.
+    """
     pmax = office.scenario.points_max
     rng = np.random.default_rng(settings.seed)
     means = [tou_points(office.scenario), np.full(HOURS, pmax / 2)]
     means += list(rng.uniform(0, pmax, size=(max(settings.cma_restarts - 2, 0), HOURS)))
-    bounds = np.tile([0.0, pmax], (HOURS, 1))
     base_pop = 4 + int(3 * math.log(HOURS))
     evals, bests = 0, []
     best_cost, best_p = math.inf, None
     for r, mean in enumerate(means):
-        es = CMA(mean=mean, sigma=pmax / 4, bounds=bounds, seed=settings.seed + r, population_size=base_pop * 2**r)
-        for _ in range(settings.cma_generations):
-            xs = np.array([es.ask() for _ in range(es.population_size)])
-            cost = office.cost_per_day(xs)
-            evals += len(xs)
-            es.tell(list(zip(xs, cost, strict=True)))
-            i = int(np.argmin(cost))
-            if cost[i] < best_cost:
-                best_cost, best_p = float(cost[i]), xs[i].copy()
-            if es.should_stop():
-                break
+        seed = settings.seed + 2 * r
+        p, c, n = _cma_run(office, mean, pmax / 4, base_pop * 2**r, seed, settings.cma_generations)
+        p, c2, n2 = _cma_run(office, p, pmax / 50, base_pop, seed + 1, settings.cma_generations)
+        evals += n + n2
+        if min(c, c2) < best_cost:
+            best_cost, best_p = min(c, c2), p
         bests.append(best_cost)
     half = bests[max(len(bests) // 2 - 1, 0)]
     info = {
         "method": (
-            f"CMA-ES (cmaes), {len(means)} runs, IPOP population {base_pop} doubling per run, "
-            f"at most {settings.cma_generations} generations each (TOU, flat, {len(means) - 2} random means; "
-            f"seed {settings.seed})"
+            f"CMA-ES (cmaes), {len(means)} runs, IPOP population {base_pop} doubling per run, each polished "
+            f"by a local run; at most {settings.cma_generations} generations a run (TOU, flat, "
+            f"{len(means) - 2} random means; seed {settings.seed})"
         ),
         "evaluations": evals,
-        "best_per_run_usd_per_day": bests,
+        "best_so_far_per_run_usd_per_day": bests,
         "best_with_half_the_starts_usd_per_day": half,
         "improvement_from_second_half_usd_per_day": half - best_cost,
     }
