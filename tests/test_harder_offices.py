@@ -25,6 +25,8 @@ from rllib_office.sim.scenario import load_scenario
 OFFICES = ["officelearn-2021-noisy", "mixed-office", "officelearn-2021-rtp"]
 RANKED_2021 = np.array([5, 6, 7, 8, 0, 2, 3, 4, 1, 9]) * 10 / 9  # the spec's optimal ordering
 ORACLE_2021, FLAT_2021, TOU_2021 = 41.97275, 134.2425, 75.88
+TYPES = ["curtail_shift_2021", "linear_2021", "sinusoidal_2021", "threshold_exp_2021"]
+ZERO_SHARES = dict.fromkeys(TYPES, 0.0)  # overrides merge key by key: a share of 0 drops a type
 
 
 @pytest.fixture(scope="module")
@@ -206,12 +208,13 @@ def test_mixed_office_workers():
     assert 5 <= w.multiplier.min() and w.multiplier.max() <= 15 and w.multiplier.std() > 2
 
 
-@pytest.mark.parametrize("response", ["linear_2021", "sinusoidal_2021", "threshold_exp_2021", "curtail_shift_2021"])
+@pytest.mark.parametrize("response", TYPES)
 def test_mixed_kernel_matches_the_single_type_office(response):
     """One type at one multiplier: exactly the heterogeneous office of that type."""
     mixed = load_scenario(
-        "mixed-office", mix={"shares": {response: 1.0}, "multiplier_low": 10.0, "multiplier_high": 10.0}
+        "mixed-office", mix={"shares": {**ZERO_SHARES, response: 1.0}, "multiplier_low": 10.0, "multiplier_high": 10.0}
     )
+    assert [name for name, _, _ in Office(mixed).workers.groups] == [response]
     single = load_scenario("mixed-office", mix=None, response=response)
     p = np.random.default_rng(0).uniform(0, 10, (50, 10))
     np.testing.assert_array_equal(Office(mixed).evaluate(p).demand_wh, Office(single).evaluate(p).demand_wh)
@@ -240,7 +243,8 @@ def test_mixed_oracle_is_a_cma_search_below_tou():
         ("officelearn-2021-rtp", {"tariffs": {"peak_usd_per_kwh": [0.5, 0.3]}}, "peak_usd_per_kwh"),
         ("officelearn-2021-rtp", {"tariffs": {"profiles": 0}}, "tariffs.profiles"),
         ("officelearn-2021-rtp", {"tariff_usd_per_kwh": [0.1] * 10}, "tariff_usd_per_kwh"),
-        ("mixed-office", {"mix": {"shares": {}}}, "shares"),
+        ("mixed-office", {"mix": {"shares": ZERO_SHARES}}, "shares"),
+        ("mixed-office", {"mix": {"shares": {"linear_2021": -1.0}}}, "shares"),
         ("mixed-office", {"mix": {"shares": {"linear_2022": 1.0}}}, "linear_2022"),
         ("mixed-office", {"mix": {"multiplier_low": 20.0}}, "multiplier_low"),
         ("mixed-office", {"mix": None}, "mix"),
@@ -279,7 +283,7 @@ def test_rtp_dataset_variants_have_their_own_prices():
     variants = plan_variants(config, base)
     assert len(variants) == 60 and all(v.tariff_seed is not None for v in variants)
     envs = [OfficeEnv(v.scenario(base)) for v in variants[:5]]
-    assert len({e.observation_space for e in envs}) == 1
+    assert all(e.observation_space == envs[0].observation_space for e in envs)
     obs = [variant_days(e, np.zeros((4, 10), np.float32)).obs for e in envs]
     assert len({tuple(o) for o in obs}) == 5  # five variants, five price profiles
     assert load_dataset_config("rtp").counts_per_response() == {

@@ -104,7 +104,8 @@ class OracleSettings:
     restarts: int = 16
     seed: int = 0
     maxfev: int = 4000
-    cma_restarts: int = 6  # the mixed office: CMA-ES runs, population doubling each (IPOP)
+    cma_restarts: int = 10  # the mixed office: CMA-ES runs, population doubling each (IPOP)
+    cma_max_doublings: int = 5  # the population stops doubling at base x 2^5
     cma_generations: int = 300  # at most, per run
     realized_days: int = 20_000  # a noisy office: seeded days behind each realized figure
 
@@ -196,7 +197,8 @@ def _cma(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, d
     best_cost, best_p = math.inf, None
     for r, mean in enumerate(means):
         seed = settings.seed + 2 * r
-        p, c, n = _cma_run(office, mean, pmax / 4, base_pop * 2**r, seed, settings.cma_generations)
+        pop = base_pop * 2 ** min(r, settings.cma_max_doublings)
+        p, c, n = _cma_run(office, mean, pmax / 4, pop, seed, settings.cma_generations)
         p, c2, n2 = _cma_run(office, p, pmax / 50, base_pop, seed + 1, settings.cma_generations)
         evals += n + n2
         if min(c, c2) < best_cost:
@@ -205,7 +207,8 @@ def _cma(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, d
     half = bests[max(len(bests) // 2 - 1, 0)]
     info = {
         "method": (
-            f"CMA-ES (cmaes), {len(means)} runs, IPOP population {base_pop} doubling per run, each polished "
+            f"CMA-ES (cmaes), {len(means)} runs, IPOP population {base_pop} doubling per run (at most "
+            f"{settings.cma_max_doublings} times), each polished "
             f"by a local run; at most {settings.cma_generations} generations a run (TOU, flat, "
             f"{len(means) - 2} random means; seed {settings.seed})"
         ),

@@ -67,6 +67,8 @@ def make_workers(scenario: Scenario) -> Workers:
         return w
     start, groups = 0, []
     for name, n in scenario.mix.counts(scenario.people).items():
+        if n == 0:
+            continue
         rows = slice(start, start + n)
         groups.append(
             (name, rows, Workers(w.baseline[rows], w.floor[rows], w.ceiling[rows], w.weight[rows], multiplier[rows]))

@@ -120,7 +120,8 @@ class NoiseParams(_Frozen):
 class WorkerMix(_Frozen):
     """A mixed office (`response: mixed`): response types by share, a multiplier per worker.
 
-    The office's `people` split by largest remainder of the shares, in the order listed; every
+    The office's `people` split by largest remainder of the shares, in the order listed (an
+    override merges key by key, so a share of 0 drops a type); every
     worker draws its multiplier uniformly in [multiplier_low, multiplier_high] from `people_seed`
     (curtail_shift workers have no multiplier; theirs is drawn and unused, so the draws of the
     others do not depend on where they are listed).
@@ -133,8 +134,8 @@ class WorkerMix(_Frozen):
     @field_validator("shares")
     @classmethod
     def _shares(cls, v: dict[str, float]) -> dict[str, float]:
-        if not v or not all(math.isfinite(s) and s > 0 for s in v.values()):
-            raise ValueError("shares: name one or more response types, each with a finite share > 0")
+        if not all(math.isfinite(s) and s >= 0 for s in v.values()) or not sum(v.values()) > 0:
+            raise ValueError("shares: finite shares >= 0, at least one > 0 (a share of 0 drops that type)")
         return v
 
     @model_validator(mode="after")
