@@ -8,6 +8,10 @@ groups trials by controller and parameters (seeds are the samples), and writes u
     policy_vs_real_days.png    the deterministic policy's evaluations, mean ± standard error
     results.md                 the figures of `report_tables`, beside the paper's reported ones
     results.json               the same figures, as numbers
+
+A sweep over several offices (`grid: scenario: [...]`, e.g. harder_offices) gets a table per
+office in results.md (results.json keyed by office) and the two PNGs per office
+(`cost_vs_real_days_OFFICE.png`), each against that office's own TOU, Flat and oracle.
 """
 
 from __future__ import annotations
@@ -101,8 +105,44 @@ def results_markdown(trials: list[Trial], sweep: Sweep, figures: dict[str, Any],
     for name, b in baselines.items():
         cells = {"converged_usd_per_year": f"{b.usd_per_year:,.0f}", "co2_kg_per_year": f"{b.co2_kg_per_year:,.0f}"}
         lines.append(f"| {name.upper()} | | " + " | ".join(cells.get(k, "") for k, _, _ in COLUMNS) + " | |")
+    lines += _baseline_notes(baselines)
     lines += ["", f'The paper\'s figures: {source}; experiments.md, "What the paper reported".']
     return "\n".join(lines) + "\n"
+
+
+def _baseline_notes(baselines: dict) -> list[str]:
+    """What the harder offices' baseline rows mean: expected and realized, catalogue means."""
+    notes = []
+    realized = {n: b for n, b in baselines.items() if b.realized_usd_per_day is not None}
+    if realized:
+        days = baselines["oracle"].search["settings"]["realized_days"]
+        said = ", ".join(
+            f"{n.upper()} {b.realized_usd_per_day:,.2f} ± {b.realized_se_usd_per_day:.2f}" for n, b in realized.items()
+        )
+        notes.append(
+            f"Noisy workers: the baseline rows are expected costs (exact); realized over {days:,} seeded days, "
+            f"$/day: {said}. The controllers' figures are what their real (noisy) days cost."
+        )
+    if "best_fixed" in baselines:
+        n = len(baselines["oracle"].search["per_profile"])
+        notes.append(
+            f"Real-time prices: TOU, FLAT and ORACLE are means over the {n} price profiles (the oracle per "
+            "profile); BEST_FIXED is the best single points vector over the catalogue."
+        )
+    return [""] + notes if notes else []
+
+
+def _offices(exp_dir: Path, trials: list[Trial]) -> dict[str, Any]:
+    """Each office the sweep's trials ran (by scenario name, in trial order), from experiment.json."""
+    from rllib_office.sim.scenario import load_scenario
+
+    found = {}
+    for f in sorted(exp_dir.glob("*/experiment.json")):
+        exp = json.loads(f.read_text())
+        scenario = load_scenario(exp["scenario"], **exp["scenario_overrides"])
+        found.setdefault(scenario.name, scenario)
+    names = list(dict.fromkeys(t.summary["scenario"] for t in trials))
+    return {n: found[n] for n in names}
 
 
 def build_report(exp_dir: Path) -> Path:
@@ -113,6 +153,9 @@ def build_report(exp_dir: Path) -> Path:
 
     exp_dir = exp_dir.resolve()
     trials, sweep = load_trials(exp_dir)
+    offices = _offices(exp_dir, trials)
+    if len(offices) > 1:
+        return _build_office_reports(exp_dir, trials, sweep, offices)
     exp = json.loads(next(exp_dir.glob("*/experiment.json")).read_text())
     scenario = load_scenario(exp["scenario"], **exp["scenario_overrides"])
     base = all_baselines(scenario)
@@ -125,4 +168,27 @@ def build_report(exp_dir: Path) -> Path:
     title = f"{sweep.name}: annual cost against real days"
     plot_groups(trials, scenario, base, out / "cost_vs_real_days.png", "deployed", title)
     plot_groups(trials, scenario, base, out / "policy_vs_real_days.png", "policy", title)
+    return out
+
+
+def _build_office_reports(exp_dir: Path, trials: list[Trial], sweep: Sweep, offices: dict[str, Any]) -> Path:
+    """A sweep over several offices (`grid: scenario: [...]`): a table and figures per office."""
+    from rllib_office.orchestration.report_plot import plot_groups
+    from rllib_office.sim.baselines import all_baselines
+
+    out = exp_dir / REPORT_DIR
+    out.mkdir(exist_ok=True)
+    sections, numbers = [f"# {sweep.name}: results", ""], {}
+    for name, scenario in offices.items():
+        here = [t for t in trials if t.summary["scenario"] == name]
+        base = all_baselines(scenario)
+        figures = group_figures(here, scenario)
+        table = results_markdown(here, sweep, figures, base).splitlines()
+        sections += [f"## {name}", "", *table[2:], ""]  # its own heading instead of the sweep's title
+        numbers[name] = {g: {k: vars(v) for k, v in stats.items()} for g, stats in figures.items()}
+        title = f"{sweep.name}, {name}: annual cost against real days"
+        plot_groups(here, scenario, base, out / f"cost_vs_real_days_{name}.png", "deployed", title)
+        plot_groups(here, scenario, base, out / f"policy_vs_real_days_{name}.png", "policy", title)
+    (out / "results.md").write_text("\n".join(sections))
+    (out / "results.json").write_text(json.dumps(numbers, indent=2))
     return out

@@ -63,6 +63,13 @@ def summarize(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_
         "oracle_usd_per_year": base["oracle"].usd_per_year,
         "wall_time_s": wall_time_s,
     }
+    # The harder offices: a noisy office's figures above are expected costs, its realized ones
+    # here; a tariff catalogue's are means over its profiles, with the best fixed points vector.
+    for name, r in base.items():
+        if r.realized_usd_per_day is not None:
+            out[f"{name}_realized_usd_per_day"] = r.realized_usd_per_day
+    if "best_fixed" in base:
+        out["best_fixed_usd_per_day"] = base["best_fixed"].usd_per_day
     if len(cost):
         trailing = pd.Series(cost).rolling(w, min_periods=1).mean()
         final = float(cost[-w:].mean())

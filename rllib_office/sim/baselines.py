@@ -38,7 +38,7 @@ from rllib_office.sim.office import DayOutcome, Office
 from rllib_office.sim.responses import ORDER_ONLY
 from rllib_office.sim.scenario import HOURS, Scenario, load_scenario
 
-CACHE_VERSION = 1  # bump when a kernel or a search changes what a cached figure would be
+CACHE_VERSION = 2  # bump when a kernel or a search changes what a cached figure would be
 
 
 def tou_action(scenario: Scenario, tariff: np.ndarray | None = None) -> np.ndarray:
@@ -104,8 +104,8 @@ class OracleSettings:
     restarts: int = 16
     seed: int = 0
     maxfev: int = 4000
-    cma_restarts: int = 10  # the mixed office: CMA-ES runs, population doubling each (IPOP)
-    cma_max_doublings: int = 5  # the population stops doubling at base x 2^5
+    cma_restarts: int = 16  # the mixed office: CMA-ES runs, population doubling each (IPOP)
+    cma_max_doublings: int = 4  # the population stops doubling at base x 2^4
     cma_generations: int = 300  # at most, per run
     realized_days: int = 20_000  # a noisy office: seeded days behind each realized figure
 
@@ -183,7 +183,7 @@ def _cma_run(office: Office, mean: np.ndarray, sigma: float, population: int, se
 
 def _cma(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, dict[str, Any]]:
     """CMA-ES with restarts: IPOP (each run doubles the population), each run polished by a
-    local run (sigma points_max / 50) from its best.
+    local run (sigma points_max / 200) from its best.
 
     Runs start at TOU, the flat signal, then random means. The best found with half the runs is
     reported beside the best with all, so a reader sees whether more search helps.
@@ -198,11 +198,12 @@ def _cma(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, d
     for r, mean in enumerate(means):
         seed = settings.seed + 2 * r
         pop = base_pop * 2 ** min(r, settings.cma_max_doublings)
-        p, c, n = _cma_run(office, mean, pmax / 4, pop, seed, settings.cma_generations)
-        p, c2, n2 = _cma_run(office, p, pmax / 50, base_pop, seed + 1, settings.cma_generations)
-        evals += n + n2
-        if min(c, c2) < best_cost:
-            best_cost, best_p = min(c, c2), p
+        p1, c1, n1 = _cma_run(office, mean, pmax / 4, pop, seed, settings.cma_generations)
+        p2, c2, n2 = _cma_run(office, p1, pmax / 200, base_pop, seed + 1, settings.cma_generations)
+        evals += n1 + n2
+        for p, c in ((p1, c1), (p2, c2)):
+            if c < best_cost:
+                best_cost, best_p = c, p
         bests.append(best_cost)
     half = bests[max(len(bests) // 2 - 1, 0)]
     info = {

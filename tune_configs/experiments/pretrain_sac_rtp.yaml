@@ -1,0 +1,8 @@
+# Offline pretraining for the harder offices: pretrain_sac's protocol on the rtp dataset (the
+# deterministic 2021 workers, one price profile per variant), evaluated on officelearn-2021-rtp.
+extends: pretrain_sac.yaml
+name: pretrain_sac_rtp
+description: SAC trained offline on tune_configs/datasets/rtp.yaml's dataset (varied price profiles).
+scenario: officelearn-2021-rtp  # the spaces of the data, and the office its policy is evaluated on
+pretrain:
+  dataset: offline_data/rtp     # rllib-office dataset generate rtp --out offline_data/rtp

@@ -1,0 +1,8 @@
+# A minute-long pretraining on the rtp_smoke dataset.
+extends: pretrain_sac_rtp.yaml
+name: pretrain_sac_rtp_smoke
+pretrain:
+  dataset: offline_data/rtp_smoke   # rllib-office dataset generate rtp_smoke --out offline_data/rtp_smoke
+  epochs: 2
+  updates_per_iteration: 20
+  checkpoint_every_epochs: 1
