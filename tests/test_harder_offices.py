@@ -172,7 +172,8 @@ def test_rtp_best_fixed_vector_is_searched(rtp_baselines):
     cat = s.tariff_catalogue
     rows = rtp_baselines["oracle"].search["per_profile"]
     assert len(rows) == len(cat)
-    for p in [np.asarray(rtp_baselines["best_fixed"].points), RANKED_2021]:
+    candidates = [np.asarray(r["oracle_points"]) for r in rows]  # every profile's own optimum
+    for p in [np.asarray(rtp_baselines["best_fixed"].points), RANKED_2021, *candidates]:
         mean = np.mean([office.evaluate(p, tariff=g).cost_usd[0] for g in cat])
         assert mean >= fixed - 1e-9
 
@@ -218,6 +219,18 @@ def test_mixed_kernel_matches_the_single_type_office(response):
     single = load_scenario("mixed-office", mix=None, response=response)
     p = np.random.default_rng(0).uniform(0, 10, (50, 10))
     np.testing.assert_array_equal(Office(mixed).evaluate(p).demand_wh, Office(single).evaluate(p).demand_wh)
+
+
+def test_mixed_workers_use_their_own_multiplier():
+    """Worker j of a one-type mixed office responds as the single-type office at multiplier m_j."""
+    mixed = load_scenario("mixed-office", mix={"shares": {**ZERO_SHARES, "linear_2021": 1.0}})
+    office = Office(mixed)
+    p = np.random.default_rng(1).uniform(0, 10, (5, 10))
+    d = office._respond(p, office.workers)
+    for j in (0, 7, 499):
+        m = float(office.workers.multiplier[j])
+        single = Office(load_scenario("mixed-office", mix=None, response="linear_2021", multiplier=m))
+        np.testing.assert_array_equal(d[:, j], single._respond(p, single.workers)[:, j])
 
 
 def test_mixed_oracle_is_a_cma_search_below_tou():

@@ -38,7 +38,7 @@ from rllib_office.sim.office import DayOutcome, Office
 from rllib_office.sim.responses import ORDER_ONLY
 from rllib_office.sim.scenario import HOURS, Scenario, load_scenario
 
-CACHE_VERSION = 2  # bump when a kernel or a search changes what a cached figure would be
+CACHE_VERSION = 3  # bump when a kernel or a search changes what a cached figure would be
 
 
 def tou_action(scenario: Scenario, tariff: np.ndarray | None = None) -> np.ndarray:
@@ -321,7 +321,12 @@ def _catalogue_baselines(scenario: Scenario, settings: OracleSettings) -> dict[s
             }
         )
     per_profile = [
-        {"profile": k, "tariff": cat[k].tolist(), **{n: r.usd_per_day for n, r in row.items()}}
+        {
+            "profile": k,
+            "tariff": cat[k].tolist(),
+            **{n: r.usd_per_day for n, r in row.items()},
+            "oracle_points": row["oracle"].points,
+        }
         for k, row in enumerate(rows)
     ]
     shared = scenario.response in ORDER_ONLY  # one pass served every tariff
