@@ -38,7 +38,7 @@ from rllib_office.sim.office import DayOutcome, Office
 from rllib_office.sim.responses import ORDER_ONLY
 from rllib_office.sim.scenario import HOURS, Scenario, load_scenario
 
-CACHE_VERSION = 3  # bump when a kernel or a search changes what a cached figure would be
+CACHE_VERSION = 4  # bump when a kernel or a search changes what a cached figure would be
 
 
 def tou_action(scenario: Scenario, tariff: np.ndarray | None = None) -> np.ndarray:
@@ -104,7 +104,7 @@ class OracleSettings:
     restarts: int = 16
     seed: int = 0
     maxfev: int = 4000
-    cma_restarts: int = 16  # the mixed office: CMA-ES runs, population doubling each (IPOP)
+    cma_restarts: int = 20  # the mixed office: CMA-ES runs, population doubling each (IPOP)
     cma_max_doublings: int = 4  # the population stops doubling at base x 2^4
     cma_generations: int = 300  # at most, per run
     realized_days: int = 20_000  # a noisy office: seeded days behind each realized figure
@@ -185,20 +185,26 @@ def _cma(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, d
     """CMA-ES with restarts: IPOP (each run doubles the population), each run polished by a
     local run (sigma points_max / 200) from its best.
 
-    Runs start at TOU, the flat signal, then random means. The best found with half the runs is
-    reported beside the best with all, so a reader sees whether more search helps.
+    Runs start at TOU, the flat signal, the one-hour-singled-out vectors, then random means. The
+    best found with half the runs is reported beside the best with all, so a reader sees whether
+    more search helps.
     """
     pmax = office.scenario.points_max
     rng = np.random.default_rng(settings.seed)
-    means = [tou_points(office.scenario), np.full(HOURS, pmax / 2)]
-    means += list(rng.uniform(0, pmax, size=(max(settings.cma_restarts - 2, 0), HOURS)))
+    # Starts: TOU, the flat signal, each "one hour singled out" vector (every hour at points_max
+    # but one at 0: curtail_shift_2021 workers see a strict order there), then random means.
+    singled = np.full((HOURS, HOURS), pmax) - pmax * np.eye(HOURS)
+    means = [tou_points(office.scenario), np.full(HOURS, pmax / 2), *singled]
+    means = means[: settings.cma_restarts]
+    means += list(rng.uniform(0, pmax, size=(max(settings.cma_restarts - len(means), 0), HOURS)))
+    sigmas = [pmax / 4, pmax / 4, *[pmax / 10] * HOURS, *[pmax / 4] * len(means)]
     base_pop = 4 + int(3 * math.log(HOURS))
     evals, bests = 0, []
     best_cost, best_p = math.inf, None
     for r, mean in enumerate(means):
         seed = settings.seed + 2 * r
         pop = base_pop * 2 ** min(r, settings.cma_max_doublings)
-        p1, c1, n1 = _cma_run(office, mean, pmax / 4, pop, seed, settings.cma_generations)
+        p1, c1, n1 = _cma_run(office, mean, sigmas[r], pop, seed, settings.cma_generations)
         p2, c2, n2 = _cma_run(office, p1, pmax / 200, base_pop, seed + 1, settings.cma_generations)
         evals += n1 + n2
         for p, c in ((p1, c1), (p2, c2)):
@@ -209,9 +215,9 @@ def _cma(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, d
     info = {
         "method": (
             f"CMA-ES (cmaes), {len(means)} runs, IPOP population {base_pop} doubling per run (at most "
-            f"{settings.cma_max_doublings} times), each polished "
-            f"by a local run; at most {settings.cma_generations} generations a run (TOU, flat, "
-            f"{len(means) - 2} random means; seed {settings.seed})"
+            f"{settings.cma_max_doublings} times), each polished by a local run; at most "
+            f"{settings.cma_generations} generations a run (from TOU, flat, {min(len(means) - 2, HOURS)} "
+            f"one-hour-singled-out vectors, {max(len(means) - 2 - HOURS, 0)} random means; seed {settings.seed})"
         ),
         "evaluations": evals,
         "best_so_far_per_run_usd_per_day": bests,
