@@ -22,6 +22,12 @@ def baselines_table(scenario: Scenario, results: dict[str, BaselineResult]) -> s
     oracle = results.get("oracle")
     if oracle is not None:
         lines.append(f"oracle: {oracle.search['method']}, {oracle.search['evaluations']:,} evaluations")
+        half = oracle.search.get("best_with_half_the_starts_usd_per_day")
+        if half is not None:
+            lines.append(
+                f"more search: best with half the starts ${half:.4f}/day; the second half improved it by "
+                f"${oracle.search['improvement_from_second_half_usd_per_day']:.4f}/day"
+            )
         if oracle.points:
             lines.append("oracle points: [" + ", ".join(f"{p:.2f}" for p in oracle.points) + "]")
     if noisy:
