@@ -1,6 +1,6 @@
 """Can the d_hat penalty ever fire? The lowest day of the mean worker over every points signal.
 
-The reward subtracts lambda when the mean worker's day falls below d_hat (office-env.md). This
+The reward subtracts lambda when the mean worker's day falls below d_hat (docs/simulator.md). This
 script measures the lowest daily energy per person over all 10! strict orderings of the points
 (exhaustive: the curtail/shift responses of both shipped offices depend only on the order of the
 points) and over random integer-valued signals (which carry ties), and prints it beside d_hat.

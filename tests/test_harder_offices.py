@@ -1,4 +1,4 @@
-"""The harder offices (office-env.md, "Harder offices"): noisy workers, a mixed office, real-time prices.
+"""The harder offices (docs/simulator.md, "Harder offices"): noisy workers, a mixed office, real-time prices.
 
 Their seeding, the noisy office's expectation, the rtp office's per-profile oracle against the
 best fixed points vector, the mixed office's kernel and oracle, the checker, one-line errors,

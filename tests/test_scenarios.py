@@ -1,4 +1,4 @@
-"""The spec's figures (office-env.md) to the cent, and the baselines' ordering."""
+"""The spec's figures (docs/simulator.md) to the cent, and the baselines' ordering."""
 
 from __future__ import annotations
 

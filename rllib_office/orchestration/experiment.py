@@ -41,7 +41,7 @@ class _Frozen(BaseModel):
 
 
 class SACParams(_Frozen):
-    """The paper's SAC (experiments.md, "The protocol"); RLlib defaults where it is silent."""
+    """The paper's SAC (docs/method.md, "The protocol"); RLlib defaults where it is silent."""
 
     hidden: list[int] = Field(min_length=1)
     activation: Literal["tanh", "relu", "elu", "silu"]
@@ -100,7 +100,7 @@ class PlanningSchedule(_Frozen):
 
 
 class ScoreParams(_Frozen):
-    """How a run's tables become scores (experiments.md, "The scores")."""
+    """How a run's tables become scores (docs/method.md, "The scores")."""
 
     window_days: int = Field(ge=1, description="trailing window of the data cost and final cost")
 

@@ -1,6 +1,6 @@
 """A run's scores from its tables: money against TOU and the oracle, carbon, data cost.
 
-Pure functions of `days.parquet` and `evals.parquet` (experiments.md, "The scores"):
+Pure functions of `days.parquet` and `evals.parquet` (docs/method.md, "The scores"):
 - deployed cost: what the building pays each real day, exploration included;
 - data cost: the number of real days before the trailing mean (window W, stated in the result)
   of the deployed daily cost falls below TOU's and stays below to the end of the run;

@@ -15,7 +15,7 @@ PLANNING_CONFIG_DIR = CONFIG_DIR / "planning"
 
 
 class PlanningModelConfig(BaseModel):
-    """What the planning model is fit on, its network and its optimizer (experiments.md)."""
+    """What the planning model is fit on, its network and its optimizer (docs/method.md)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 

@@ -1,4 +1,4 @@
-"""DAgger's mixing schedule (Alg. 1 in experiments.md): planning days per real day, decaying.
+"""DAgger's mixing schedule (Alg. 1 in docs/method.md): planning days per real day, decaying.
 
 Blending iteration i (from 1) samples T real days and floor(M_i) x T planning days, with
 M_1 = `initial_ratio` and M_{i+1} = `decay` M_i, i.e. M_i = M_1 decay^(i-1). The schedule is

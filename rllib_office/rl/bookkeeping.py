@@ -2,7 +2,7 @@
 
 The logs live inside the algorithm's checkpointed state, so a run resumed from a checkpoint
 continues its tables exactly where the checkpoint left them: no day lost, none counted twice.
-Rows are built from the env's `info` (office-env.md): the figures are never recomputed here.
+Rows are built from the env's `info` (docs/simulator.md): the figures are never recomputed here.
 """
 
 from __future__ import annotations

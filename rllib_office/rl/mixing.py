@@ -8,7 +8,7 @@ Planning days count as simulated days only: they never enter the day table or th
 
 Planning days are sampled in the driver, with the learner's own RLModule (`forward_exploration`
 and its action distribution, as an env runner would), on `PlanningEnv` instances held here. Why
-not a second EnvRunnerGroup (rllib-2.60-notes.md, "Two sources of experience"): the learner's
+not a second EnvRunnerGroup (which an Algorithm subclass can hold, both feeding one buffer): the learner's
 module *is* pi_i (no weight sync to wait for), one batched forward serves every planning day of
 the iteration, and the day counts are exact by construction (an env runner samples fragments
 whose sizes follow its own settings). The planning env is a 4x32 MLP: env runners' episode

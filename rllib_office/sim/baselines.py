@@ -6,7 +6,7 @@ signal, which carry ties), vectorized in chunks. For magnitude-sensitive models 
 bounded Powell search from TOU, flat and random starts, and reports the best value found with
 half the restarts beside the best with all, so a reader sees whether more search helps.
 
-The harder offices (office-env.md, "Harder offices"):
+The harder offices (docs/simulator.md, "Harder offices"):
 - noisy: every figure is the expected cost (`Office.evaluate` without a generator, exact), so
   the oracle is the exhaustive one on the expected cost; each also carries its realized mean
   over `realized_days` seeded days (with its standard error);

@@ -22,7 +22,7 @@ class OfficeEnv(gym.Env):
 
     ## Description
     Each step is one working day (hours 08:00-18:00). The controller's points are shown to the
-    workers, who respond per the scenario's response model (office-env.md); the office pays the
+    workers, who respond per the scenario's response model (docs/simulator.md); the office pays the
     utility's tariff for what it uses.
 
     ## Action Space

@@ -1,4 +1,4 @@
-"""Scores as pure functions of daily figures (office-env.md, "Money, carbon and the baselines")."""
+"""Scores as pure functions of daily figures (docs/simulator.md, "Money, carbon and the baselines")."""
 
 from __future__ import annotations
 

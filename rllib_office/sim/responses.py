@@ -4,7 +4,7 @@ Every model maps points `p` (N, 10) and the workers' baselines `b` (U, 10) to de
 in Wh per worker per hour. Each is one numba kernel looping over days and distinct workers, so
 one implementation serves a single env step (a few microseconds) and the oracle's millions of
 days alike. Floors and ceilings are per worker: `d_min = min(b) + f_floor (max(b) - min(b))`.
-The equations and tie rules are those of office-env.md.
+The equations and tie rules are those of docs/simulator.md.
 """
 
 from __future__ import annotations

@@ -106,7 +106,7 @@ def _readonly(values: list[float]) -> np.ndarray:
 
 
 class NoiseParams(_Frozen):
-    """Day-to-day noise of each worker (office-env.md, "Harder offices": officelearn-2021-noisy).
+    """Day-to-day noise of each worker (docs/simulator.md, "Harder offices": officelearn-2021-noisy).
 
     Each day each worker ignores the points with probability `ignore_probability` (its demand
     that day is its baseline), else follows its response; then every hour of every worker is
@@ -221,7 +221,7 @@ class Scenario(_Frozen):
     carbon_lb_per_kwh: float = Field(ge=0.0, allow_inf_nan=False)
     observation: tuple[ObservationPart, ...] = ("price",)
     episode_days: int = Field(ge=1)
-    # The harder offices (office-env.md, "Harder offices"); None in the paper's offices.
+    # The harder offices (docs/simulator.md, "Harder offices"); None in the paper's offices.
     noise: NoiseParams | None = None
     mix: WorkerMix | None = None
     tariffs: TariffCatalogue | None = None

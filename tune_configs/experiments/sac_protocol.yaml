@@ -1,4 +1,4 @@
-# The paper's SAC protocol (experiments.md), shared by every experiment through `extends:`.
+# The paper's SAC protocol (docs/method.md), shared by every experiment through `extends:`.
 # Not runnable alone: an experiment adds its `name`, `kind` and schedule.
 scenario: officelearn-2021      # the target ("real") office: curtail_shift_2021 workers
 scenario_overrides: {}

@@ -1,4 +1,4 @@
-# The planning model (experiments.md, "The protocol"): points -> each hour's energy of the mean
+# The planning model (docs/method.md, "The protocol"): points -> each hour's energy of the mean
 # worker, fit on random days of the target office. Every hyperparameter lives here.
 scenario: officelearn-2021      # the target ("real") office whose days it is fit on
 scenario_overrides: {}

@@ -1,4 +1,4 @@
-# A mixed office (office-env.md, "Harder offices"): 500 distinct workers drawn once from
+# A mixed office (docs/simulator.md, "Harder offices"): 500 distinct workers drawn once from
 # people_seed, four response types, a multiplier per worker, heterogeneous baselines. Magnitudes
 # matter here: the oracle is a continuous search (CMA-ES with restarts).
 # Every parameter is explicit; `gymnasium.make(..., scenario="mixed-office", FIELD=VALUE)` overrides any.

@@ -1,4 +1,4 @@
-# officelearn-2021 with day-to-day noise (office-env.md, "Harder offices"): its workers, tariff
+# officelearn-2021 with day-to-day noise (docs/simulator.md, "Harder offices"): its workers, tariff
 # and billing, but each day each worker ignores the points with probability 0.1, and every hour
 # of every worker is scaled by a mean-1 lognormal. Drawn from the env's seeded generator.
 # Every parameter is explicit; `gymnasium.make(..., scenario="officelearn-2021-noisy", FIELD=VALUE)` overrides any.

@@ -1,4 +1,4 @@
-# officelearn-2021 under real-time prices (office-env.md, "Harder offices"): each day's tariff is
+# officelearn-2021 under real-time prices (docs/simulator.md, "Harder offices"): each day's tariff is
 # one of a catalogue of 20 price profiles drawn once (catalogue_seed), chosen uniformly each day
 # by the env's seeded generator and shown in the observation: a contextual problem.
 # Every parameter is explicit; `gymnasium.make(..., scenario="officelearn-2021-rtp", FIELD=VALUE)` overrides any.

@@ -1,5 +1,5 @@
 # The paper's main figure: Online, Offline-Online, DAgger and Offline-DAgger SAC, 5 seeds each,
-# on the officelearn-2021 office (experiments.md). Offline-Online and Offline-DAgger fine-tune
+# on the officelearn-2021 office (docs/method.md). Offline-Online and Offline-DAgger fine-tune
 # pretrain_sac's final checkpoint: results/pretrain_sac when it is finished, else trained there
 # first. DAgger's 1000 planning-model real days are drawn to the right (rllib-office report).
 #   rllib-office sweep paper_figure --out results/sweeps/paper_figure
