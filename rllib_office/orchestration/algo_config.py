@@ -27,6 +27,7 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
             tau=s.tau,
             initial_alpha=s.initial_alpha,
             twin_q=s.twin_q,
+            target_entropy=s.target_entropy,
             train_batch_size_per_learner=s.batch_size,
             n_step=1,
             initial_weights=init_weights,
@@ -63,6 +64,7 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
                 learning_starts_days=o.learning_starts_days,
                 eval_every_days=o.eval_every_days,
                 eval_days=o.eval_days,
+                explore_every_iterations=o.explore_every_iterations,
                 replay_buffer_config={"type": "EpisodeReplayBuffer", "capacity": o.replay_capacity},
             )
             .reporting(min_sample_timesteps_per_iteration=o.days_per_iteration)

@@ -20,8 +20,11 @@ if TYPE_CHECKING:
     from rllib_office.planning.config import PlanningModelConfig
 
 Kind = Literal[
-    "online_sac", "pretrain_sac", "offline_online_sac", "dagger_sac", "offline_dagger_sac", "two_stage_dagger_sac"
-]
+    "online_sac", "pretrain_sac", "offline_online_sac", "dagger_sac", "offline_dagger_sac", "two_stage_dagger_sac",
+    "cmaes", "tpe", "gp", "random_search",
+]  # fmt: skip
+# The black-box controllers (rllib_office.blackbox): an Optuna sampler deploys one candidate a day.
+BLACKBOX_KINDS = ("cmaes", "tpe", "gp", "random_search")
 # The parts each kind needs (and takes: any other part is an error).
 NEEDS: dict[str, tuple[str, ...]] = {
     "online_sac": ("online",),
@@ -30,6 +33,10 @@ NEEDS: dict[str, tuple[str, ...]] = {
     "dagger_sac": ("online", "planning"),
     "offline_dagger_sac": ("online", "planning", "init_from"),
     "two_stage_dagger_sac": ("online", "planning"),
+    "cmaes": ("blackbox", "cmaes"),
+    "tpe": ("blackbox", "tpe"),
+    "gp": ("blackbox", "gp"),
+    "random_search": ("blackbox",),
 }
 # Where each DAgger kind's planning model gets its data (rllib_office.rl.mixing): random days
 # first (billed as TOU), or the run's own first real days (2-Stage).
@@ -54,6 +61,9 @@ class SACParams(_Frozen):
     initial_alpha: float = Field(gt=0)
     twin_q: bool
     batch_size: int = Field(ge=1)
+    target_entropy: float | Literal["auto"] = Field(
+        description="SAC's entropy target; auto: RLlib's -|A| (-10); lower: a less random deployed action"
+    )
 
 
 class OnlineSchedule(_Frozen):
@@ -67,6 +77,9 @@ class OnlineSchedule(_Frozen):
     eval_every_days: int = Field(ge=1)
     eval_days: int = Field(ge=1)
     checkpoint_every_iterations: int = Field(ge=1)
+    explore_every_iterations: int = Field(
+        ge=1, description="deploy the stochastic policy every k-th iteration, the deterministic one otherwise"
+    )
 
 
 class PretrainSchedule(_Frozen):
@@ -99,6 +112,45 @@ class PlanningSchedule(_Frozen):
     decay: float = Field(gt=0, le=1, description="beta: M_{i+1} = beta M_i")
 
 
+class BlackBoxSchedule(_Frozen):
+    """A black-box controller's days: one candidate (or the incumbent) deployed per real day."""
+
+    real_days: int = Field(ge=1, description="stop after this many real (target) days")
+    days_per_iteration: int = Field(ge=1, description="days deployed per Tune iteration (one result, one report)")
+    eval_every_days: int = Field(ge=1, description="the incumbent, evaluated on a private copy of the office")
+    eval_days: int = Field(ge=1)
+    checkpoint_every_iterations: int = Field(ge=1)
+    start_from: Literal["tou", "none"] = Field(description="tou: TOU's points are the first candidate / CMA's mean")
+    explore_every_days: int = Field(
+        ge=1, description="commit: deploy the incumbent on all days but every k-th (1: a new candidate each day)"
+    )
+    incumbent_min_days: int = Field(
+        ge=1, description="days a candidate is billed (its mean cost counts) before it can become the incumbent"
+    )
+
+
+class CmaEsOptions(_Frozen):
+    """optuna.samplers.CmaEsSampler's options."""
+
+    sigma0: float = Field(gt=0, description="initial step size, in action units (the box is [-1, 1])")
+    popsize: int | None = Field(ge=2, description="candidates per generation; null: CMA-ES's 4 + 3 ln(10)")
+
+
+class TPEOptions(_Frozen):
+    """optuna.samplers.TPESampler's options (multivariate TPE)."""
+
+    n_startup_trials: int = Field(ge=0, description="random candidates before TPE's model is used")
+    n_ei_candidates: int = Field(ge=1)
+    multivariate: bool
+
+
+class GPOptions(_Frozen):
+    """optuna.samplers.GPSampler's options."""
+
+    n_startup_trials: int = Field(ge=0, description="random candidates before the GP is fit")
+    deterministic_objective: bool = Field(description="true: the GP fits no noise term (a deterministic office)")
+
+
 class ScoreParams(_Frozen):
     """How a run's tables become scores (experiments.md, "The scores")."""
 
@@ -115,17 +167,23 @@ class Experiment(_Frozen):
     scenario_overrides: dict[str, Any] = Field(default_factory=dict)
     seed: int
     num_env_runners: int = Field(ge=0)
-    sac: SACParams
+    sac: SACParams | None = None  # every SAC kind needs it; the black-box kinds take none
     online: OnlineSchedule | None = None
     pretrain: PretrainSchedule | None = None
     init_from: str | None = None
     planning: PlanningSchedule | None = None
+    blackbox: BlackBoxSchedule | None = None
+    cmaes: CmaEsOptions | None = None
+    tpe: TPEOptions | None = None
+    gp: GPOptions | None = None
     score: ScoreParams
 
     @model_validator(mode="after")
     def _parts_match_kind(self) -> Experiment:
         needs = NEEDS[self.kind]
-        for part in ("online", "pretrain", "init_from", "planning"):
+        if (self.sac is None) != (self.kind in BLACKBOX_KINDS):
+            raise ValueError(f"kind {self.kind!r} " + ("takes no `sac`" if self.sac else "needs `sac`"))
+        for part in ("online", "pretrain", "init_from", "planning", "blackbox", *BLACKBOX_KINDS[:-1]):
             present = getattr(self, part) is not None
             if part in needs and not present:
                 raise ValueError(f"kind {self.kind!r} needs `{part}`")
@@ -135,6 +193,12 @@ class Experiment(_Frozen):
             raise ValueError(
                 f"online.real_days ({self.online.real_days}) must be a multiple of "
                 f"online.days_per_iteration ({self.online.days_per_iteration})"
+            )
+        b = self.blackbox
+        if b is not None and b.real_days % b.days_per_iteration:
+            raise ValueError(
+                f"blackbox.real_days ({b.real_days}) must be a multiple of "
+                f"blackbox.days_per_iteration ({b.days_per_iteration})"
             )
         return self
 

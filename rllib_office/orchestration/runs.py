@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.experiment import Experiment
+from rllib_office.orchestration.experiment import BLACKBOX_KINDS, Experiment
 
 SUMMARY = "summary.json"
 
@@ -93,7 +93,12 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     saved.write_text(json.dumps(exp.model_dump(mode="json"), indent=2))
 
     init = str(final_checkpoint(Path(exp.init_from), "init_from")) if exp.init_from else None
-    config = algorithm_config(exp, init_weights=init)
+    if exp.kind in BLACKBOX_KINDS:  # an Optuna sampler as the controller (rllib_office.blackbox)
+        from rllib_office.blackbox.controller import BlackBoxTrainable
+
+        trainable, config = BlackBoxTrainable, {"experiment": exp.model_dump(mode="json")}
+    else:
+        trainable, config = OfficeSAC, algorithm_config(exp, init_weights=init)
     s = schedule(exp)
     stop, total, key, unit, every = {s.key: s.stop_at}, s.total, s.progress_key, s.unit, s.checkpoint_every
 
@@ -111,9 +116,9 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     start = time.time()
     path = storage / exp.name
     if tune.Tuner.can_restore(path):
-        tuner = tune.Tuner.restore(str(path), trainable=OfficeSAC, resume_errored=True, param_space=config)
+        tuner = tune.Tuner.restore(str(path), trainable=trainable, resume_errored=True, param_space=config)
     else:
-        tuner = tune.Tuner(OfficeSAC, param_space=config, run_config=run_config)
+        tuner = tune.Tuner(trainable, param_space=config, run_config=run_config)
     results = tuner.fit()
     result = results[0]
     if result.error:
@@ -166,11 +171,11 @@ class Schedule(NamedTuple):
 
 
 def schedule(exp: Experiment) -> Schedule:
-    """Online runs stop at their real days; pretraining after its epochs' iterations."""
+    """Online (and black-box) runs stop at their real days; pretraining after its epochs' iterations."""
     from rllib_office.rl.sac import REAL_DAYS, SIMULATED_DAYS
 
-    if exp.online is not None:
-        o = exp.online
+    o = exp.online or exp.blackbox
+    if o is not None:
         return Schedule(REAL_DAYS, o.real_days, REAL_DAYS, o.real_days, "day", o.checkpoint_every_iterations)
     p = exp.pretrain
     iterations = p.iterations(exp.sac.batch_size)

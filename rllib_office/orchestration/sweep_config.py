@@ -230,8 +230,9 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
             where = "grid/sample " + ", ".join(f"{k}={v!r}" for k, v in values.items())
             exp = _validate(source, f"{where} of {name!r}", deep_merge(exp_data, nested(values)))
             in_grid = all(values[k] == dims[k][0] for k in sweep.sample)  # one draw stands for each sample
-            if exp.online is not None and in_grid:
-                real_days += exp.online.real_days
+            days = exp.online or exp.blackbox
+            if days is not None and in_grid:
+                real_days += days.real_days
     n_ckpt = 1 if sweep.pretrain is None or sweep.pretrain.checkpoints == "final" else sweep.pretrain.checkpoints
     grid_size = math.prod(len(v) for v in sweep.grid.values())
     trials = len(experiments) * grid_size * sweep.num_samples * n_ckpt

@@ -16,7 +16,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict
 from ray import tune
 
-from rllib_office.orchestration.experiment import Experiment
+from rllib_office.orchestration.experiment import BLACKBOX_KINDS, Experiment
 from rllib_office.orchestration.sweep_config import PRETRAIN_CHECKPOINT, ResolvedSweep
 
 NODE_ID, NODE_IP = "node_id", "node_ip"
@@ -50,7 +50,12 @@ class SweepTrial(tune.Trainable):
         quiet_ray()
         self.exp = SweepConstants.model_validate(constants).trial_experiment(config)
         init = str(final_checkpoint(Path(self.exp.init_from), "init_from")) if self.exp.init_from else None
-        self.algo = algorithm_config(self.exp, init_weights=init).build_algo()
+        if self.exp.kind in BLACKBOX_KINDS:  # holds the black-box controller as it holds SAC
+            from rllib_office.blackbox.controller import BlackBoxController
+
+            self.algo = BlackBoxController(self.exp)
+        else:
+            self.algo = algorithm_config(self.exp, init_weights=init).build_algo()
         self.schedule = schedule(self.exp)
         node_id = ray.get_runtime_context().get_node_id()  # the node's address as the cluster knows it
         ip = next((n["NodeManagerAddress"] for n in ray.nodes() if n["NodeID"] == node_id), None)

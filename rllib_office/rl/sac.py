@@ -70,6 +70,9 @@ class OfficeSACConfig(SACConfig):
         self.offline_updates_per_iteration = 100
         self.eval_every_days = 50
         self.eval_days = 1
+        # Paid-for exploration: the stochastic policy is deployed on every k-th iteration (and
+        # until learning starts), the deterministic one otherwise; 1 is RLlib's SAC.
+        self.explore_every_iterations = 1
         self.initial_weights: str | None = None
         # Also take SAC's temperature from `initial_weights` (the old RLlib stack, which the paper
         # used, kept log_alpha in the model, so restoring weights restored it).
@@ -90,6 +93,7 @@ class OfficeSACConfig(SACConfig):
         offline_updates_per_iteration: int = NotProvided,
         eval_every_days: int = NotProvided,
         eval_days: int = NotProvided,
+        explore_every_iterations: int = NotProvided,
         initial_weights: str | None = NotProvided,
         initial_alpha_from_weights: bool = NotProvided,
         adam_betas: tuple[float, float] = NotProvided,
@@ -105,6 +109,7 @@ class OfficeSACConfig(SACConfig):
             "offline_updates_per_iteration": offline_updates_per_iteration,
             "eval_every_days": eval_every_days,
             "eval_days": eval_days,
+            "explore_every_iterations": explore_every_iterations,
             "initial_weights": initial_weights,
             "initial_alpha_from_weights": initial_alpha_from_weights,
             "adam_betas": adam_betas,
@@ -139,6 +144,8 @@ class OfficeSACConfig(SACConfig):
             self._value_error("offline_updates_per_iteration must be >= 1")
         if self.eval_every_days < 1 or self.eval_days < 1:
             self._value_error("eval_every_days and eval_days must be >= 1")
+        if self.explore_every_iterations < 1:
+            self._value_error(f"explore_every_iterations must be >= 1 (got {self.explore_every_iterations})")
         if self.planning is not None and self.planning.get("data") not in DATA_SOURCES:
             self._value_error(f"planning['data'] must be one of {DATA_SOURCES} (got {self.planning.get('data')!r})")
 
@@ -211,13 +218,7 @@ class OfficeSAC(SAC):
             for row in self.mixer.before_iteration(self._real_days(), self.iteration, self._target_env()):
                 self.day_log.append(**row)
         with self.metrics.log_time((TIMERS, ENV_RUNNER_SAMPLING_TIMER)):
-            episodes, env_runner_results = synchronous_parallel_sample(
-                worker_set=self.env_runner_group,
-                concat=True,
-                sample_timeout_s=self.config.sample_timeout_s,
-                _uses_new_env_runners=True,
-                _return_metrics=True,
-            )
+            episodes, env_runner_results = self._sample_days()
         self.metrics.aggregate(env_runner_results, key=ENV_RUNNER_RESULTS)
         with self.metrics.log_time((TIMERS, REPLAY_BUFFER_ADD_DATA_TIMER)):
             columns, costs = self._record_days(episodes)
@@ -241,6 +242,25 @@ class OfficeSAC(SAC):
                     )
         self._maybe_evaluate(new_days)
         self._log_counts()
+
+    def _sample_days(self) -> tuple[list[Any], list[Any]]:
+        """This iteration's real days: the stochastic policy's when it explores now, else the
+        deterministic policy's (`explore_every_iterations`; always before learning starts)."""
+        cfg = self.config
+        if self._real_days() < cfg.learning_starts_days or self.iteration % cfg.explore_every_iterations == 0:
+            return synchronous_parallel_sample(
+                worker_set=self.env_runner_group,
+                concat=True,
+                sample_timeout_s=cfg.sample_timeout_s,
+                _uses_new_env_runners=True,
+                _return_metrics=True,
+            )
+        runners = self.env_runner_group
+        if runners.num_remote_env_runners() == 0:
+            local = runners.local_env_runner
+            return local.sample(explore=False), [local.get_metrics()]
+        out = runners.foreach_env_runner(lambda w: (w.sample(explore=False), w.get_metrics()), local_env_runner=False)
+        return [ep for episodes, _ in out for ep in episodes], [m for _, m in out]
 
     def _add_planning_days(self, real_days: int) -> int:
         """The mixer's planning days for this iteration's real days, into the replay buffer."""

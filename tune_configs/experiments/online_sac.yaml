@@ -12,3 +12,4 @@ online:
   eval_every_days: 50           # the deterministic policy, evaluated (never counted as data)
   eval_days: 1                  # the office is deterministic: one day tells its cost
   checkpoint_every_iterations: 20
+  explore_every_iterations: 1   # 1: the stochastic policy every day (RLlib's SAC); k: every k-th iteration, deterministic otherwise

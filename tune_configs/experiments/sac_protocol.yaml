@@ -16,5 +16,6 @@ sac:
   initial_alpha: 1.0            # RLlib's default
   twin_q: true
   batch_size: 256               # RLlib's default train batch
+  target_entropy: auto          # RLlib's default -|A| = -10; lower (e.g. -20): a less random deployed action
 score:
   window_days: 100              # trailing window of the data cost and of the final cost

@@ -1,0 +1,158 @@
+"""A black-box controller's run: real days deployed on the target office, tables, checkpoints.
+
+`BlackBoxController` has the part of an RLlib Algorithm the suite uses (`train`,
+`save_checkpoint`, `load_checkpoint`, `stop`), so a sweep's `SweepTrial` holds it as it holds
+SAC; `BlackBoxTrainable` is the same controller as a Tune Trainable for `rllib-office train`.
+Each day is billed by `OfficeEnv.step` (hence `Office.evaluate`, the one place money is
+computed) and logged with `bookkeeping.day_row`, so days.parquet and evals.parquet have SAC's
+columns; the evaluation deploys the incumbent on a private copy of the office.
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from ray import tune
+
+from rllib_office.blackbox.search import DaySearch
+from rllib_office.orchestration.experiment import Experiment
+from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
+from rllib_office.rl.sac import (
+    COUNTS_FILE,
+    DAYS_FILE,
+    DEPLOYED_COST,
+    EVAL_COST,
+    EVALS_FILE,
+    PLANNING_DAYS,
+    REAL_DAYS,
+    SIMULATED_DAYS,
+)
+from rllib_office.sim.env import OfficeEnv
+
+STATE_FILE = "blackbox_state.pkl"  # the search, the tables and the offices' episode state
+INCUMBENT_COST = "incumbent_cost_usd_per_day"  # the incumbent's mean bill (result key)
+
+
+def _env_state(env: gym.Env) -> dict[str, Any]:
+    """What an office carries from day to day: its RNG (a noisy office's draws) and episode."""
+    return {"np_random": env.np_random, "day": env._day, "prev_demand": env._prev_demand.copy()}
+
+
+def _set_env_state(env: gym.Env, state: dict[str, Any]) -> None:
+    env.np_random = state["np_random"]
+    env._day, env._prev_demand = state["day"], state["prev_demand"]
+
+
+class BlackBoxController:
+    """Deploys `blackbox.days_per_iteration` days per `train()` call (see the module docstring)."""
+
+    def __init__(self, exp: Experiment) -> None:
+        self.exp = exp
+        env_config = {"scenario": exp.scenario, **exp.scenario_overrides}
+        self.env = OfficeEnv(**env_config)  # the target office: every deployed day
+        self.eval_env = OfficeEnv(**env_config)  # its private copy: evaluations, never data
+        self.env.reset(seed=exp.seed)
+        self.eval_env.reset(seed=exp.seed)
+        self.search = DaySearch(exp)
+        self.day_log = RowLog(DAY_COLUMNS)
+        self.eval_log = RowLog(DAY_COLUMNS)
+        self.iteration = 0
+
+    def train(self) -> dict[str, Any]:
+        """One iteration: deploy, bill and tell its days; evaluate when due; the result."""
+        costs = []
+        for _ in range(self.exp.blackbox.days_per_iteration):
+            d = self.search.next_day()
+            _, reward, terminated, truncated, info = self.env.step(d.action.astype(np.float32))
+            self.day_log.append(**day_row(len(self.day_log), self.iteration, info, reward))
+            self.search.billed(float(info["cost_usd"]))
+            costs.append(float(info["cost_usd"]))
+            if terminated or truncated:
+                self.env.reset()
+        self._maybe_evaluate(len(costs))
+        self.iteration += 1
+        last_eval = self.eval_log.frame()["cost_usd"].iloc[-1] if len(self.eval_log) else float("nan")
+        return {
+            REAL_DAYS: len(self.day_log),
+            SIMULATED_DAYS: 0,
+            DEPLOYED_COST: float(np.mean(costs)),
+            EVAL_COST: float(last_eval),
+            INCUMBENT_COST: self.search.incumbent_cost(),
+        }
+
+    def _maybe_evaluate(self, new_days: int) -> None:
+        """The incumbent on the private office each time `eval_every_days` days have passed (as SAC)."""
+        b = self.exp.blackbox
+        days = len(self.day_log)
+        if days // b.eval_every_days == (days - new_days) // b.eval_every_days and len(self.eval_log):
+            return
+        action = self.search.best_action().astype(np.float32)
+        rows = []
+        for _ in range(b.eval_days):
+            _, reward, terminated, truncated, info = self.eval_env.step(action)
+            rows.append(day_row(days, self.iteration, info, reward))
+            if terminated or truncated:
+                self.eval_env.reset()
+        mean = {k: float(np.mean([r[k] for r in rows])) for k in ("cost_usd", "energy_kwh", "co2_kg", "reward")}
+        self.eval_log.append(**{**rows[-1], **mean, "penalty": any(r["penalty"] for r in rows)})
+
+    # -- state -------------------------------------------------------------------------------
+    def get_state(self) -> dict[str, Any]:
+        return {
+            "search": self.search,
+            "days": self.day_log.get_state(),
+            "evals": self.eval_log.get_state(),
+            "iteration": self.iteration,
+            "env": _env_state(self.env),
+            "eval_env": _env_state(self.eval_env),
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self.search = state["search"]
+        self.day_log.set_state(state["days"])
+        self.eval_log.set_state(state["evals"])
+        self.iteration = int(state["iteration"])
+        _set_env_state(self.env, state["env"])
+        _set_env_state(self.eval_env, state["eval_env"])
+
+    def save_checkpoint(self, checkpoint_dir: str) -> None:
+        """The state (pickled), and the tables and counts as SAC's checkpoints carry them."""
+        path = Path(checkpoint_dir)
+        with (path / STATE_FILE).open("wb") as f:
+            pickle.dump(self.get_state(), f)
+        self.day_log.write(path / DAYS_FILE)
+        self.eval_log.write(path / EVALS_FILE)
+        counts = {REAL_DAYS: len(self.day_log), SIMULATED_DAYS: 0, PLANNING_DAYS: 0, "iteration": self.iteration}
+        (path / COUNTS_FILE).write_text(json.dumps(counts))
+
+    def load_checkpoint(self, checkpoint_dir: str) -> None:
+        with (Path(checkpoint_dir) / STATE_FILE).open("rb") as f:
+            self.set_state(pickle.load(f))
+
+    def stop(self) -> None:
+        self.env.close()
+        self.eval_env.close()
+
+
+class BlackBoxTrainable(tune.Trainable):
+    """`rllib-office train`'s Tune trial of a black-box experiment (config: {"experiment": ...})."""
+
+    def setup(self, config: dict[str, Any]) -> None:
+        self.controller = BlackBoxController(Experiment.model_validate(config["experiment"]))
+
+    def step(self) -> dict[str, Any]:
+        return self.controller.train()
+
+    def save_checkpoint(self, checkpoint_dir: str) -> None:
+        self.controller.save_checkpoint(checkpoint_dir)
+
+    def load_checkpoint(self, checkpoint_dir: str) -> None:
+        self.controller.load_checkpoint(checkpoint_dir)
+
+    def cleanup(self) -> None:
+        self.controller.stop()

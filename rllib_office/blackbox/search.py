@@ -1,0 +1,162 @@
+"""An Optuna study as a day-by-day controller: ask a candidate, bill it, tell its cost.
+
+Each real day deploys one of three things (`Deploy.role`):
+- `candidate`: a new point the sampler asks for; its bill is told to the study (the only tell);
+- `recheck`: a candidate billed again before it may become the incumbent
+  (`incumbent_min_days` > 1, for a noisy office); nothing is told, the bill joins its record;
+- `commit`: the incumbent, deployed on all days but every `explore_every_days`-th (its bill joins
+  its record too).
+The incumbent is the point with the lowest MEAN bill among those billed at least
+`incumbent_min_days` times. On a noisy office one lucky day therefore cannot make a point the
+incumbent: it is billed again first, and every commit day re-bills the incumbent, so a mean that
+was lucky regresses and a better point takes over. On a deterministic office (officelearn-2021)
+`incumbent_min_days: 1` makes the incumbent the best day seen.
+The study (storage and sampler, RNG included) is part of the state, so a restored search asks
+exactly what the uninterrupted one would have.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import optuna
+from optuna.distributions import FloatDistribution
+
+from rllib_office.orchestration.experiment import Experiment
+from rllib_office.sim.baselines import tou_action
+from rllib_office.sim.scenario import HOURS, load_scenario
+
+# One parameter per hour: the env's action a in [-1, 1] (points = points_max / 2 (a + 1)).
+PARAMS = tuple(f"a{h:02d}" for h in range(HOURS))
+DISTRIBUTIONS = {name: FloatDistribution(-1.0, 1.0) for name in PARAMS}
+ROLES = ("candidate", "recheck", "commit")
+
+
+def make_sampler(exp: Experiment, start: dict[str, float] | None) -> optuna.samplers.BaseSampler:
+    """The kind's Optuna sampler, seeded with the experiment's seed."""
+    s = optuna.samplers
+    if exp.kind == "cmaes":
+        o = exp.cmaes
+        with warnings.catch_warnings():  # x0 and sigma0 are deprecated (optuna 4.9), kept until 6.0
+            warnings.simplefilter("ignore", FutureWarning)
+            # Trial 0 is always sampled apart (no search space is known yet): it is TOU, enqueued.
+            return s.CmaEsSampler(
+                x0=start,
+                sigma0=o.sigma0,
+                popsize=o.popsize,
+                n_startup_trials=0,
+                warn_independent_sampling=False,
+                seed=exp.seed,
+            )
+    if exp.kind == "tpe":
+        o = exp.tpe
+        return s.TPESampler(
+            n_startup_trials=o.n_startup_trials,
+            n_ei_candidates=o.n_ei_candidates,
+            multivariate=o.multivariate,
+            seed=exp.seed,
+        )
+    if exp.kind == "gp":
+        o = exp.gp
+        return s.GPSampler(
+            n_startup_trials=o.n_startup_trials, deterministic_objective=o.deterministic_objective, seed=exp.seed
+        )
+    return s.RandomSampler(seed=exp.seed)
+
+
+@dataclass
+class Deploy:
+    """What one day deploys: the action, why, and the study trial it belongs to."""
+
+    action: np.ndarray
+    role: str
+    trial: int
+
+
+class DaySearch:
+    """The optimizer and its incumbent over real days (see the module docstring)."""
+
+    def __init__(self, exp: Experiment) -> None:
+        optuna.logging.set_verbosity(optuna.logging.WARNING)
+        b = exp.blackbox
+        self.explore_every = b.explore_every_days
+        self.min_days = b.incumbent_min_days
+        start = None
+        if b.start_from == "tou":
+            a = tou_action(load_scenario(exp.scenario, **exp.scenario_overrides))
+            start = {name: float(v) for name, v in zip(PARAMS, a, strict=True)}
+        self.study = optuna.create_study(direction="minimize", sampler=make_sampler(exp, start))
+        if start is not None:  # TOU is the first candidate (and CMA-ES's mean)
+            self.study.enqueue_trial(start)
+        self.actions: dict[int, np.ndarray] = {}  # trial number -> its action
+        self.bills: dict[int, list[float]] = {}  # trial number -> every day it was billed ($)
+        self.recheck: list[int] = []  # candidates to bill again before they may be the incumbent
+        self.incumbent: int | None = None
+        self.days = 0
+        self._open: tuple[Deploy, Any] | None = None
+
+    # -- the day's decision ------------------------------------------------------------------
+    def next_day(self) -> Deploy:
+        """What to deploy today (call `billed` with its bill before the next day)."""
+        if self._open is not None:
+            raise RuntimeError("the previous day was not billed")
+        explore = self.incumbent is None or (self.days + 1) % self.explore_every == 0
+        trial = None
+        if not explore:
+            d = Deploy(self.actions[self.incumbent], "commit", self.incumbent)
+        elif self.recheck:
+            n = self.recheck[0]
+            d = Deploy(self.actions[n], "recheck", n)
+        else:
+            trial = self.study.ask(DISTRIBUTIONS)
+            action = np.array([trial.params[name] for name in PARAMS], np.float64)
+            self.actions[trial.number] = action
+            d = Deploy(action, "candidate", trial.number)
+        self._open = (d, trial)
+        return d
+
+    def billed(self, cost_usd: float) -> None:
+        """Today's bill: told to the study for a new candidate, added to the point's record."""
+        d, trial = self._open
+        self._open = None
+        self.days += 1
+        if d.role == "candidate":
+            self.study.tell(trial, cost_usd)
+            self.bills[d.trial] = []
+        self.bills[d.trial].append(float(cost_usd))
+        self._update(d.trial)
+
+    def _mean(self, n: int) -> float:
+        return float(np.mean(self.bills[n]))
+
+    def _update(self, n: int) -> None:
+        """Keep `n` for a recheck while it may still beat the incumbent; re-pick the incumbent."""
+        best = math.inf if self.incumbent is None else self._mean(self.incumbent)
+        if n in self.recheck:
+            self.recheck.remove(n)
+        if len(self.bills[n]) < self.min_days and self._mean(n) < best:
+            self.recheck.insert(0, n)  # bill it again on the next exploring day
+        eligible = [k for k, v in self.bills.items() if len(v) >= self.min_days]
+        if eligible:
+            self.incumbent = min(eligible, key=lambda k: (self._mean(k), k))
+
+    # -- what the run reports ----------------------------------------------------------------
+    def best_action(self) -> np.ndarray | None:
+        """The incumbent's action (before there is one: the best mean bill so far)."""
+        if self.incumbent is not None:
+            return self.actions[self.incumbent]
+        if not self.bills:
+            return None
+        return self.actions[min(self.bills, key=lambda k: (self._mean(k), k))]
+
+    def incumbent_cost(self) -> float:
+        return math.nan if self.incumbent is None else self._mean(self.incumbent)
+
+    def __getstate__(self) -> dict[str, Any]:
+        if self._open is not None:
+            raise RuntimeError("a day is open: checkpoint between days only")
+        return self.__dict__.copy()
