@@ -1,0 +1,203 @@
+"""Black-box controllers (CMA-ES, TPE, GP, random search): reproducible, resumable bit for bit,
+validated in one line, and CMA-ES learns from the bills; SAC's paid-for exploration options."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rllib_office.blackbox.controller import BlackBoxController
+from rllib_office.config_files import read_config
+from rllib_office.errors import ConfigError
+from rllib_office.orchestration.experiment import load_experiment
+from rllib_office.rl.bookkeeping import DAY_COLUMNS
+from rllib_office.sim.baselines import all_baselines
+from rllib_office.sim.scenario import load_scenario
+
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiments"
+# Short runs per kind (GP's fit is slow: few days, few startup candidates).
+SHORT = {
+    "cmaes": {"blackbox": {"real_days": 60}},
+    "tpe": {"blackbox": {"real_days": 40}, "tpe": {"n_startup_trials": 5}},
+    "gp": {"blackbox": {"real_days": 10, "days_per_iteration": 5}, "gp": {"n_startup_trials": 5}},
+    "random_search": {"blackbox": {"real_days": 40}},
+}
+
+
+def _days(kind: str, overrides: dict, iterations: int | None = None) -> pd.DataFrame:
+    exp = load_experiment(EXPERIMENTS / f"{kind}_smoke.yaml", overrides)
+    c = BlackBoxController(exp)
+    n = iterations or exp.blackbox.real_days // exp.blackbox.days_per_iteration
+    for _ in range(n):
+        c.train()
+    return c.day_log.frame()
+
+
+def _same(a: pd.DataFrame, b: pd.DataFrame) -> bool:
+    return a["cost_usd"].tolist() == b["cost_usd"].tolist() and all(
+        np.array_equal(x, y) for x, y in zip(a["points"], b["points"], strict=True)
+    )
+
+
+@pytest.mark.parametrize("kind", list(SHORT))
+def test_each_optimizer_is_reproducible_per_seed(kind):
+    a, b = _days(kind, SHORT[kind]), _days(kind, SHORT[kind])
+    assert _same(a, b)
+    other = _days(kind, {**SHORT[kind], "seed": 1})
+    assert not _same(a, other)
+    # TOU's points are the first candidate (start_from: tou), for every sampler.
+    tou = all_baselines(load_scenario("officelearn-2021"))["tou"]
+    assert a["cost_usd"].iloc[0] == pytest.approx(tou.usd_per_day)
+
+
+@pytest.mark.parametrize("kind", list(SHORT))
+def test_restored_state_continues_bit_for_bit(kind, tmp_path):
+    """The search (study, sampler RNG), tables and offices in a checkpoint: the same days follow."""
+    exp = load_experiment(EXPERIMENTS / f"{kind}_smoke.yaml", SHORT[kind])
+    n = exp.blackbox.real_days // exp.blackbox.days_per_iteration
+    whole = _days(kind, SHORT[kind])
+    first = BlackBoxController(exp)
+    for _ in range(n // 2):
+        first.train()
+    first.save_checkpoint(str(tmp_path))
+    second = BlackBoxController(exp)
+    second.load_checkpoint(str(tmp_path))
+    for _ in range(n - n // 2):
+        second.train()
+    assert _same(second.day_log.frame(), whole)
+    assert second.day_log.frame()["day"].tolist() == list(range(exp.blackbox.real_days))
+
+
+def test_incumbent_needs_its_rechecks_and_commit_deploys_it():
+    """incumbent_min_days=2: the incumbent (what the evaluations deploy) was billed twice at least;
+    explore_every_days=3: a new point at most every third day, the incumbent on the others."""
+    over = {"blackbox": {"real_days": 60, "incumbent_min_days": 2, "explore_every_days": 3, "eval_every_days": 10}}
+    exp = load_experiment(EXPERIMENTS / "random_search_smoke.yaml", over)
+    c = BlackBoxController(exp)
+    for _ in range(6):
+        c.train()
+    pts = [tuple(p) for p in c.day_log.frame()["points"]]
+    evals = c.eval_log.frame()
+    assert len(evals) == 6
+    for day, p in zip(evals["day"], evals["points"], strict=True):
+        assert pts[:day].count(tuple(p)) >= 2, day
+    new = [d for d in range(len(pts)) if pts[d] not in pts[:d]]
+    assert len(new) <= 60 // 3 and all((d + 1) % 3 == 0 or d < 3 for d in new)
+    assert max(pts.count(p) for p in set(pts)) > 10  # the incumbent, on the commit days
+
+
+def test_short_cmaes_run_finds_points_that_beat_tou():
+    """Told each day's bill, CMA-ES moves away from TOU towards cheaper days: its best day and its
+    last 100 deployed days beat TOU (uninformed search around TOU deploys worse than TOU)."""
+    days = _days("cmaes", {"blackbox": {"real_days": 250}})
+    tou = all_baselines(load_scenario("officelearn-2021"))["tou"].usd_per_day
+    cost = days["cost_usd"].to_numpy()
+    assert cost.min() < 0.8 * tou
+    assert cost[150:].mean() < tou
+
+
+def _checkpoint_known_to_tune(run: Path) -> bool:
+    checkpoints = sorted(run.glob("tune/*/*/checkpoint_*"))
+    states = list(run.glob("tune/*/experiment_state-*.json"))
+    return len(checkpoints) >= 2 and max(s.stat().st_mtime for s in states) > checkpoints[1].stat().st_mtime
+
+
+def test_resume_after_kill_gives_the_uninterrupted_days(tmp_path):
+    """`rllib-office train` killed (SIGKILL) and run again: the days are those of one unbroken run."""
+    run = tmp_path / "run"
+    sets = {"blackbox.real_days": 600, "blackbox.days_per_iteration": 1, "blackbox.checkpoint_every_iterations": 5}
+    cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "cmaes_smoke.yaml"),
+           "--out", str(run), "--num-cpus", "1"] + [a for k, v in sets.items() for a in ("--set", f"{k}={v}")]  # fmt: skip
+    env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}
+    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env)
+    deadline = time.time() + 240
+    while not _checkpoint_known_to_tune(run) and time.time() < deadline and first.poll() is None:
+        time.sleep(0.2)
+    assert first.poll() is None, "the run ended before it could be killed"
+    os.killpg(first.pid, signal.SIGKILL)
+    first.wait()
+    assert not (run / "summary.json").exists()
+    second = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+    assert second.returncode == 0, second.stderr[-2000:]
+    results = [json.loads(line) for f in run.glob("tune/*/*/result.json") for line in f.read_text().splitlines()]
+    assert any(r["iterations_since_restore"] < r["training_iteration"] for r in results), "restarted from day 0"
+    days = pd.read_parquet(run / "days.parquet")
+    assert tuple(days.columns) == DAY_COLUMNS
+    whole = _days("cmaes", {"blackbox": {"real_days": 600, "days_per_iteration": 1}})
+    assert days["day"].tolist() == list(range(600)) and _same(days, whole)
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["kind"] == "cmaes" and summary["real_days"] == 600 and summary["simulated_days"] == 0
+    evals = pd.read_parquet(run / "evals.parquet")  # the incumbent: the best day billed so far
+    assert evals["cost_usd"].iloc[-1] == pytest.approx(days["cost_usd"].min())
+
+
+@pytest.mark.parametrize(
+    "name, overrides, field",
+    [
+        ("cmaes_smoke.yaml", {"cmaes": {"sigma0": -1}}, "cmaes.sigma0"),
+        ("cmaes_smoke.yaml", {"cmaes": {"popsize": 1}}, "cmaes.popsize"),
+        ("cmaes_smoke.yaml", {"cmaes": {"sigmaa": 1}}, "cmaes.sigmaa: unknown field; did you mean 'sigma0'?"),
+        ("tpe_smoke.yaml", {"tpe": {"n_startup_trials": -1}}, "tpe.n_startup_trials"),
+        ("gp_smoke.yaml", {"gp": {"deterministic_objective": "maybe"}}, "gp.deterministic_objective"),
+        ("cmaes_smoke.yaml", {"tpe": {"n_startup_trials": 1, "n_ei_candidates": 1, "multivariate": True}}, "takes no"),
+        ("random_search_smoke.yaml", {"blackbox": {"explore_every_days": 0}}, "blackbox.explore_every_days"),
+        ("random_search_smoke.yaml", {"blackbox": {"incumbent_min_days": 0}}, "blackbox.incumbent_min_days"),
+        ("random_search_smoke.yaml", {"blackbox": {"start_from": "oracle"}}, "blackbox.start_from"),
+        ("random_search_smoke.yaml", {"blackbox": {"real_days": 105}}, "multiple of"),
+        ("random_search_smoke.yaml", {"sac": read_config(EXPERIMENTS / "sac_protocol.yaml")["sac"]}, "takes no `sac`"),
+        ("online_sac_smoke.yaml", {"sac": {"target_entropy": "low"}}, "sac.target_entropy"),
+        ("online_sac_smoke.yaml", {"online": {"explore_every_iterations": 0}}, "online.explore_every_iterations"),
+    ],
+)
+def test_bad_options_fail_in_one_line(name, overrides, field):
+    with pytest.raises(ConfigError) as exc:
+        load_experiment(EXPERIMENTS / name, overrides)
+    assert field in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_bad_option_on_the_command_line_exits_2(tmp_path):
+    out = subprocess.run(
+        [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "tpe_smoke.yaml"),
+         "--out", str(tmp_path / "r"), "--set", "tpe.n_ei_candidates=0"],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 2 and "tpe.n_ei_candidates" in out.stderr and out.stderr.strip().count("\n") == 0
+    assert not (tmp_path / "r").exists()
+
+
+def test_sac_explores_only_on_every_kth_iteration(ray_session):
+    """explore_every_iterations=2: iterations 0, 2 deploy the stochastic policy (different actions
+    each day), iteration 1 the deterministic one (the policy's mean, the same every day); the
+    target entropy reaches the learner."""
+    from ray.rllib.core import DEFAULT_MODULE_ID
+
+    from rllib_office.orchestration.algo_config import algorithm_config
+
+    over = {"online": {"explore_every_iterations": 2, "learning_starts_days": 0, "updates_per_day": 0}}
+    exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml", {**over, "sac": {"target_entropy": -20.0}})
+    algo = algorithm_config(exp).build_algo()
+    try:
+        assert float(algo.learner_group._learner.target_entropy[DEFAULT_MODULE_ID]) == -20.0
+        for _ in range(3):
+            algo.train()
+        days = algo.day_log.frame()
+        per = exp.online.days_per_iteration
+        points = np.stack(days["points"])
+        for it in range(3):
+            p = points[it * per : (it + 1) * per]
+            spread = float(np.ptp(p, axis=0).max())
+            assert (spread == 0.0) == (it == 1), (it, spread)
+        obs = np.asarray(algo._target_env().reset(seed=0)[0])
+        want = algo._target_env().office.points_from_action(algo.deterministic_actions(obs))[0]
+        np.testing.assert_allclose(points[per], want, rtol=1e-5)
+    finally:
+        algo.stop()
