@@ -115,8 +115,8 @@ def test_resume_after_kill_gives_the_uninterrupted_days(tmp_path):
     """`rllib-office train` killed (SIGKILL) and run again: the days are those of one unbroken run."""
     run = tmp_path / "run"
     sets = {"blackbox.real_days": 600, "blackbox.days_per_iteration": 1, "blackbox.checkpoint_every_iterations": 5}
-    cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "cmaes_smoke.yaml"),
-           "--out", str(run), "--num-cpus", "1"] + [a for k, v in sets.items() for a in ("--set", f"{k}={v}")]  # fmt: skip
+    cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "cmaes_smoke.yaml"), "--out", str(run)]
+    cmd += ["--num-cpus", "1"] + [a for k, v in sets.items() for a in ("--set", f"{k}={v}")]
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}
     first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env)
     deadline = time.time() + 240
