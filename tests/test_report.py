@@ -45,6 +45,9 @@ def test_cost_at_days_converged_and_data_cost_of_one_run():
     assert f["converged_usd_per_year"].mean == pytest.approx(_annual(ORACLE))
     assert f["regret_usd_per_year"].mean == pytest.approx(0.0, abs=1e-6)
     assert f["cumulative_regret_usd"].mean == pytest.approx(1500 * (TOU + 10.0 - ORACLE))
+    assert f["usd_per_year_at_100"].mean == pytest.approx(_annual(TOU + 10.0))
+    assert f["cumulative_regret_usd_at_250"].mean == pytest.approx(250 * (TOU + 10.0 - ORACLE))
+    assert f["cumulative_regret_usd_at_1000"].mean == pytest.approx(1000 * (TOU + 10.0 - ORACLE))
     # The 10-day trailing mean drops below TOU on the 1502nd day (index 1501 holds 8 high days of 10).
     trailing = pd.Series(cost).rolling(10, min_periods=1).mean().to_numpy()
     assert f["data_cost_days"].mean == int(np.flatnonzero(trailing >= TOU)[-1]) + 1
@@ -58,6 +61,8 @@ def test_a_dagger_table_starts_with_its_tou_days_which_count_as_data_cost():
     assert f["data_cost_days"].mean == 1000  # TOU is not below TOU: those days count
     assert f["usd_per_year_at_1000"].mean == pytest.approx(_annual(TOU))
     assert f["cumulative_regret_usd"].mean == pytest.approx(1000 * (TOU - ORACLE))
+    assert f["cumulative_regret_usd_at_250"].mean == pytest.approx(250 * (TOU - ORACLE))
+    assert f["cumulative_regret_usd_at_1000"].mean == pytest.approx(1000 * (TOU - ORACLE))
 
 
 def test_mean_and_standard_error_over_seeds():

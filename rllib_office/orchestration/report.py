@@ -6,6 +6,7 @@ groups trials by controller and parameters (seeds are the samples), and writes u
 
     cost_vs_real_days.png      deployed cost (trailing mean), mean ± standard error over seeds
     policy_vs_real_days.png    the deterministic policy's evaluations, mean ± standard error
+    cost_first_1000_days.png   the deployed cost over the first 1,000 real days (the cost of learning)
     results.md                 the figures of `report_tables`, beside the paper's reported ones
     results.json               the same figures, as numbers
 """
@@ -20,17 +21,19 @@ import pandas as pd
 import yaml
 
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.report_tables import COST_AT_DAYS, Trial, group_figures
+from rllib_office.orchestration.report_tables import COST_AT_DAYS, REGRET_AT_DAYS, Trial, group_figures
 from rllib_office.orchestration.sweep_config import Sweep
 from rllib_office.paths import CONFIG_DIR
 
 PAPER_FILE = CONFIG_DIR / "paper_reported.yaml"
 REPORT_DIR = "report"
+FIRST_DAYS = 1000  # the figure of the first days: where black-box controllers and SAC part
 COLUMNS = [  # figure key, header, format
     ("data_cost_days", "data cost (real days)", ",.0f"),
     *[(f"usd_per_year_at_{d}", f"$/yr at {d:,} days", ",.0f") for d in COST_AT_DAYS],
     ("converged_usd_per_year", "converged $/yr", ",.0f"),
     ("regret_usd_per_year", "regret to oracle $/yr", ",.0f"),
+    *[(f"cumulative_regret_usd_at_{d}", f"regret $ over {d:,} days", ",.0f") for d in REGRET_AT_DAYS],
     ("cumulative_regret_usd", "cumulative regret $", ",.0f"),
     ("co2_kg_per_year", "kg CO2/yr", ",.0f"),
     ("real_days", "real days", ",.0f"),
@@ -125,4 +128,6 @@ def build_report(exp_dir: Path) -> Path:
     title = f"{sweep.name}: annual cost against real days"
     plot_groups(trials, scenario, base, out / "cost_vs_real_days.png", "deployed", title)
     plot_groups(trials, scenario, base, out / "policy_vs_real_days.png", "policy", title)
+    first = f"{sweep.name}: annual cost over the first {FIRST_DAYS:,} real days"
+    plot_groups(trials, scenario, base, out / f"cost_first_{FIRST_DAYS}_days.png", "deployed", first, FIRST_DAYS)
     return out

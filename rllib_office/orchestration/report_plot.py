@@ -65,12 +65,14 @@ def _finish(fig, ax, baselines: dict, out_png: Path) -> Path:
     return out_png
 
 
-def plot_groups(trials: list, scenario, baselines: dict, out_png: Path, curve: str, title: str) -> Path:
+def plot_groups(
+    trials: list, scenario, baselines: dict, out_png: Path, curve: str, title: str, max_days: int | None = None
+) -> Path:
     """A sweep's figure: per group (controller and parameters), the mean over seeds of the
     deployed cost's trailing mean (`curve="deployed"`) or of the policy's evaluations
     (`"policy"`), with a band of ± one standard error; TOU, Flat and the oracle as lines.
     DAgger runs' tables begin with their planning model's data days, billed as TOU, so their
-    curves come shifted right by those days (report_tables)."""
+    curves come shifted right by those days (report_tables). `max_days`: draw the first days only."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -84,6 +86,8 @@ def plot_groups(trials: list, scenario, baselines: dict, out_png: Path, curve: s
     fig, ax = plt.subplots(figsize=(9, 5), dpi=120)
     for i, (group, members) in enumerate(groups.items()):
         c = mean_curve(members, curve)
+        if max_days is not None:
+            c = c[c.index <= max_days]
         mean = annual_cost_usd(c["mean"].to_numpy(), scenario)
         sem = scenario.business_days_per_year * c["sem"].fillna(0).to_numpy()
         style = "-" if curve == "deployed" else "o-"

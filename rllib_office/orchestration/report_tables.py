@@ -6,6 +6,8 @@ DAgger those days to the right and assumes TOU meanwhile), so their curves and d
 shifted by construction; planning-model days are counted apart (`planning_days`). Per trial:
 - cost at D days: the trailing mean (the run's window) of the deployed daily cost at real day
   D, in $/yr; None when the run is shorter;
+- cumulative regret at D days: the sum of (cost - oracle) over the first D real days ($);
+  None when the run is shorter;
 - data cost: `scores.data_cost_days` of that series; converged cost: the mean of its last
   window; regret: converged minus the oracle ($/yr) and the sum of (cost - oracle) ($);
 - kg CO2/yr over the last window; real days = the table's length; simulated days, planning
@@ -27,7 +29,8 @@ from rllib_office.orchestration.scores import data_cost_days
 from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
 from rllib_office.sim.scenario import Scenario
 
-COST_AT_DAYS = (1000, 4000, 8000)
+COST_AT_DAYS = (100, 250, 1000, 4000, 8000)
+REGRET_AT_DAYS = (250, 1000)  # cumulative regret over the first D real days (what a building pays to learn)
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,8 @@ def trial_figures(t: Trial, scenario: Scenario) -> dict[str, float | None]:
     out: dict[str, float | None] = {}
     for d in COST_AT_DAYS:
         out[f"usd_per_year_at_{d}"] = float(annual_cost_usd(trailing[d - 1], scenario)) if len(cost) >= d else None
+    for d in REGRET_AT_DAYS:
+        out[f"cumulative_regret_usd_at_{d}"] = float((cost[:d] - oracle_day).sum()) if len(cost) >= d else None
     dc = data_cost_days(cost, float(t.summary["tou_usd_per_day"]), w)
     converged = float(annual_cost_usd(cost[-w:].mean(), scenario, True)) if len(cost) else None
     co2 = float(annual_co2_kg(t.days["co2_kg"].to_numpy()[-w:].mean(), scenario)) if len(cost) else None

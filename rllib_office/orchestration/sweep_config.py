@@ -37,6 +37,7 @@ class ExperimentRef(_Frozen):
 
     config: str
     label: str | None = Field(None, description="the name in plots and tables (default: the experiment's name)")
+    overrides: dict[str, Any] = Field(default_factory=dict, description="for this experiment, after the sweep's")
 
 
 class Domain(_Frozen):
@@ -193,7 +194,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
         file = experiment_path(ref.config, path.parent)
         if not file.exists():
             raise ConfigError(f"{source}: experiments[{i}]: experiment config {ref.config!r}: {str(file)!r} is missing")
-        exp_data = deep_merge(read_config(file), sweep.overrides)
+        exp_data = deep_merge(deep_merge(read_config(file), sweep.overrides), ref.overrides)
         exp = _validate(source, f"experiments[{i}] ({file.name})", exp_data)
         if exp.name in experiments:
             raise ConfigError(f"{source}: experiments[{i}]: experiment {exp.name!r} is listed twice")
