@@ -4,7 +4,7 @@
 
 Each KIND is an experiment in tune_configs/experiments/ (cmaes, tpe, gp, random_search); its
 `BlackBoxController` deploys `--days` real days (the same code `rllib-office train` runs) and
-this prints, per seed: the mean deployed cost over days 100 to the end, the best day found, the
+this prints, per seed: the mean deployed cost over days 100 to the end and over the last 100, the best day found, the
 day it was found, and the incumbent's evaluation at the end, in $/day beside TOU and the oracle.
 """
 
@@ -29,8 +29,8 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     ap.add_argument("--set", dest="sets", action="append", default=[])
     a = ap.parse_args()
-    print("| controller | seed | deployed $/day, days 100-end | best day (found on day) | incumbent evaluated |")
-    print("|---|---:|---:|---:|---:|")
+    print("| controller | seed | deployed $/day, days 100-end | last 100 | best day (on day) | incumbent evaluated |")
+    print("|---|---:|---:|---:|---:|---:|")
     base = None
     for kind in a.kinds:
         for seed in a.seeds:
@@ -44,7 +44,8 @@ def main() -> None:
             cost = c.day_log.frame()["cost_usd"].to_numpy()
             ev = c.eval_log.frame()["cost_usd"].iloc[-1]
             best = int(np.argmin(cost))
-            print(f"| {kind} | {seed} | {cost[100:].mean():.2f} | {cost[best]:.2f} ({best}) | {ev:.2f} |")
+            deployed = f"{cost[100:].mean():.2f} | {cost[-100:].mean():.2f}"
+            print(f"| {kind} | {seed} | {deployed} | {cost[best]:.2f} ({best}) | {ev:.2f} |")
     print(f"\nTOU {base['tou'].usd_per_day:.2f} $/day, Flat {base['flat'].usd_per_day:.2f}, "
           f"oracle {base['oracle'].usd_per_day:.2f}")  # fmt: skip
 
