@@ -62,9 +62,11 @@ def make_sampler(exp: Experiment, start: dict[str, float] | None) -> optuna.samp
         )
     if exp.kind == "gp":
         o = exp.gp
-        return s.GPSampler(
-            n_startup_trials=o.n_startup_trials, deterministic_objective=o.deterministic_objective, seed=exp.seed
-        )
+        with warnings.catch_warnings():  # deterministic_objective is marked experimental
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            return s.GPSampler(
+                n_startup_trials=o.n_startup_trials, deterministic_objective=o.deterministic_objective, seed=exp.seed
+            )
     return s.RandomSampler(seed=exp.seed)
 
 
