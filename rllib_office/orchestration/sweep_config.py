@@ -37,6 +37,7 @@ class ExperimentRef(_Frozen):
 
     config: str
     label: str | None = Field(None, description="the name in plots and tables (default: the experiment's name)")
+    overrides: dict[str, Any] = Field(default_factory=dict, description="for this experiment, after the sweep's")
 
 
 class Domain(_Frozen):
@@ -193,7 +194,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
         file = experiment_path(ref.config, path.parent)
         if not file.exists():
             raise ConfigError(f"{source}: experiments[{i}]: experiment config {ref.config!r}: {str(file)!r} is missing")
-        exp_data = deep_merge(read_config(file), sweep.overrides)
+        exp_data = deep_merge(deep_merge(read_config(file), sweep.overrides), ref.overrides)
         exp = _validate(source, f"experiments[{i}] ({file.name})", exp_data)
         if exp.name in experiments:
             raise ConfigError(f"{source}: experiments[{i}]: experiment {exp.name!r} is listed twice")
@@ -230,8 +231,9 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
             where = "grid/sample " + ", ".join(f"{k}={v!r}" for k, v in values.items())
             exp = _validate(source, f"{where} of {name!r}", deep_merge(exp_data, nested(values)))
             in_grid = all(values[k] == dims[k][0] for k in sweep.sample)  # one draw stands for each sample
-            if exp.online is not None and in_grid:
-                real_days += exp.online.real_days
+            days = exp.online or exp.blackbox
+            if days is not None and in_grid:
+                real_days += days.real_days
     n_ckpt = 1 if sweep.pretrain is None or sweep.pretrain.checkpoints == "final" else sweep.pretrain.checkpoints
     grid_size = math.prod(len(v) for v in sweep.grid.values())
     trials = len(experiments) * grid_size * sweep.num_samples * n_ckpt
