@@ -14,10 +14,29 @@ from pathlib import Path
 from typing import Any
 
 import typer
+import typer.core
 
 from rllib_office.errors import ConfigError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__.splitlines()[0])
+DESCRIPTION = (
+    "Reinforcement learning for an office's energy prices (Offline-Online SAC, DAgger SAC) on Ray "
+    "RLlib: simulate the office, make offline datasets, train and sweep controllers, report "
+    "their cost against TOU pricing. Start with `rllib-office quickstart`."
+)
+
+
+def _flags_without_type(display: Callable[..., Any]) -> Callable[..., Any]:
+    """Typer 0.29 prints `--resume <bool>` for a flag, which reads as if it took a value."""
+
+    @functools.wraps(display)
+    def wrapper(self: Any, ctx: Any) -> Any:
+        return None if getattr(self, "is_flag", False) else display(self, ctx)
+
+    return wrapper
+
+
+typer.core.TyperOption.display_type_rich = _flags_without_type(typer.core.TyperOption.display_type_rich)
+app = typer.Typer(add_completion=False, no_args_is_help=True, help=DESCRIPTION)
 bench_app = typer.Typer(no_args_is_help=True, help="Benchmarks that print figures (never timed tests).")
 app.add_typer(bench_app, name="bench")
 
@@ -34,6 +53,13 @@ def user_errors(fn: Callable[..., Any]) -> Callable[..., Any]:
             raise typer.Exit(2) from None
 
     return wrapper
+
+
+def checked_cpus(num_cpus: int | None) -> int | None:
+    """`--num-cpus`, checked before Ray starts (Ray itself fails deep inside on 0 or less)."""
+    if num_cpus is not None and num_cpus < 1:
+        raise ConfigError(f"--num-cpus: a number of CPUs >= 1, or leave it out for all (got {num_cpus})")
+    return num_cpus
 
 
 @app.command()
@@ -60,13 +86,21 @@ def baselines(
 @app.command()
 @user_errors
 def quickstart(
-    out: Path = typer.Option(Path("results/quickstart"), "--out", "-o", help="Where every step writes."),
+    out: Path = typer.Option(
+        Path("results/quickstart"),
+        "--out",
+        "-o",
+        help="The sweep (OUT/sweep: pretraining, trials) and its report (OUT/sweep/report); "
+        "the dataset goes to offline_data/quickstart, shared with `rllib-office sweep quickstart`.",
+    ),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
 ) -> None:
-    """The README's main job: baselines, a dataset, pretraining, Online vs Offline-Online SAC, a plot."""
+    """The main job: baselines, the quickstart dataset, a pretraining, Online against
+    Offline-Online SAC (tune_configs/sweeps/quickstart.yaml), then two figures and results.md
+    in OUT/sweep/report. A rerun keeps what is done."""
     from rllib_office.orchestration.quickstart import run_quickstart
 
-    run_quickstart(out, num_cpus)
+    run_quickstart(out, checked_cpus(num_cpus))
 
 
 # -- dataset commands (rllib_office.data) ---------------------------------------------------------
@@ -78,16 +112,22 @@ app.add_typer(dataset_app, name="dataset")
 @user_errors
 def dataset_generate(
     config: str = typer.Argument(..., help="Dataset config: a name in tune_configs/datasets/ or a YAML path."),
-    out: str = typer.Option(..., "--out", "-o", help="The dataset folder to create."),
+    out: str | None = typer.Option(
+        None, "--out", "-o", help="The dataset folder to create (default for a NAME: offline_data/NAME)."
+    ),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace a dataset already at --out."),
     seed: int | None = typer.Option(None, "--seed", help="Override the config's seed."),
     num_cpus: int | None = typer.Option(None, "--num-cpus", help="CPUs for Ray (default: all)."),
 ) -> None:
     """Simulate the config's days as Ray tasks and publish the dataset at --out when complete."""
     from rllib_office.data.generate import generate_dataset
+    from rllib_office.data.locate import dataset_location, dataset_name
 
+    if out is None and dataset_name(config) is None:
+        raise ConfigError(f"--out: needed for {config!r}, which is not a shipped dataset config's name")
+    out = out or str(dataset_location(config))
     overrides = {} if seed is None else {"seed": seed}
-    path = generate_dataset(config, out, overwrite=overwrite, num_cpus=num_cpus, **overrides)
+    path = generate_dataset(config, out, overwrite=overwrite, num_cpus=checked_cpus(num_cpus), **overrides)
     typer.echo(f"wrote {path}")
 
 
@@ -136,6 +176,7 @@ def train(
     from rllib_office.orchestration.experiment import load_experiment
     from rllib_office.orchestration.runs import run_experiment
 
+    num_cpus = checked_cpus(num_cpus)
     exp = load_experiment(config, parse_sets(set_))
     summary = run_experiment(exp, out, num_cpus=num_cpus)
     keys = ("real_days", "simulated_days", "data_cost_days", "final_usd_per_year", "eval_final_usd_per_year")
@@ -191,7 +232,7 @@ def bench_dataset_cmd(
     """Wall time and peak memory of generating and writing a dataset (default: the 768k paper one)."""
     from rllib_office.data.bench import bench_dataset
 
-    r = bench_dataset(config, num_cpus=num_cpus)
+    r = bench_dataset(config, num_cpus=checked_cpus(num_cpus))
     if as_json:
         typer.echo(json.dumps(r.as_dict()))
         return
@@ -221,6 +262,7 @@ def sweep(
     from rllib_office.orchestration.sweep_config import load_sweep
     from rllib_office.orchestration.sweeps import SweepIncomplete, run_sweep
 
+    num_cpus = checked_cpus(num_cpus)
     resolved = load_sweep(config, parse_sets(set_))
     out = out or Path("results/sweeps") / resolved.sweep.name
     try:
@@ -229,6 +271,19 @@ def sweep(
         typer.echo(f"rllib-office: sweep incomplete: {exc}", err=True)
         raise typer.Exit(1) from None
     typer.echo(f"{len(trials)} trials finished in {out.resolve()}; next: rllib-office report {out}")
+
+
+@app.command("ls")
+@user_errors
+def ls_trials(
+    experiment_dir: Path = typer.Argument(
+        ..., help="A sweep folder, a `train` run folder or a Tune experiment folder."
+    ),
+) -> None:
+    """The trials of a sweep or run, as `tune ls` lists them (any relative or absolute path)."""
+    from rllib_office.orchestration.listing import list_trials
+
+    list_trials(experiment_dir)
 
 
 @app.command()

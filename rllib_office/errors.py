@@ -73,4 +73,4 @@ def _allowed_hint(model: type | None, loc: tuple) -> str:
     allowed = sorted(here.model_fields)
     close = difflib.get_close_matches(str(loc[-1]), allowed, n=1)
     guess = f"; did you mean {close[0]!r}?" if close else ""
-    return f"{guess} allowed: {', '.join(allowed)}"
+    return f"{guess or ';'} allowed: {', '.join(allowed)}"

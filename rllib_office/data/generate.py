@@ -247,16 +247,15 @@ def _run_jobs(
     on_result: Callable[[ShardResult], None] | None,
 ) -> list[ShardResult]:
     """The shards as Ray tasks (1 CPU each), a progress bar in rows; cancelled on any exception."""
-    from tqdm import tqdm
-
     from rllib_office.orchestration.ray_setup import init_ray
+    from rllib_office.progress import progress_bar
 
     ray = init_ray(num_cpus=num_cpus)
     task = ray.remote(num_cpus=1, max_retries=0)(run_shard)
     pending = [task.remote(job) for job in jobs]
     results: list[ShardResult] = []
     try:
-        with tqdm(total=total, unit="rows", unit_scale=True, disable=not progress, desc="dataset") as bar:
+        with progress_bar(total, f"dataset {jobs[0].config.id}", "rows", unit_scale=True, disable=not progress) as bar:
             while pending:
                 done, pending = ray.wait(pending, num_returns=1)
                 result = _unwrap(ray, done[0])

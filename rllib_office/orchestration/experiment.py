@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -40,18 +40,21 @@ class _Frozen(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+Beta = Annotated[float, Field(ge=0, lt=1)]  # an Adam beta: 1 or more never forgets, below 0 diverges
+
+
 class SACParams(_Frozen):
     """The paper's SAC (experiments.md, "The protocol"); RLlib defaults where it is silent."""
 
-    hidden: list[int] = Field(min_length=1)
+    hidden: list[Annotated[int, Field(ge=1)]] = Field(min_length=1)
     activation: Literal["tanh", "relu", "elu", "silu"]
-    actor_lr: float = Field(gt=0)
-    critic_lr: float = Field(gt=0)
-    alpha_lr: float = Field(gt=0)
-    adam_betas: tuple[float, float]
+    actor_lr: float = Field(gt=0, allow_inf_nan=False)
+    critic_lr: float = Field(gt=0, allow_inf_nan=False)
+    alpha_lr: float = Field(gt=0, allow_inf_nan=False)
+    adam_betas: tuple[Beta, Beta]
     gamma: float = Field(ge=0, le=1)
     tau: float = Field(gt=0, le=1)
-    initial_alpha: float = Field(gt=0)
+    initial_alpha: float = Field(gt=0, allow_inf_nan=False)
     twin_q: bool
     batch_size: int = Field(ge=1)
 
@@ -61,24 +64,27 @@ class OnlineSchedule(_Frozen):
 
     real_days: int = Field(ge=1, description="stop after this many real (target) days")
     days_per_iteration: int = Field(ge=1, description="days deployed with one policy before it learns")
-    updates_per_day: float = Field(ge=0)
+    updates_per_day: float = Field(ge=0, allow_inf_nan=False)
     learning_starts_days: int = Field(ge=0)
     replay_capacity: int = Field(ge=1)
     eval_every_days: int = Field(ge=1)
     eval_days: int = Field(ge=1)
     checkpoint_every_iterations: int = Field(ge=1)
+    checkpoints_to_keep: int = Field(ge=1, description="the latest checkpoints a run keeps (resuming needs one)")
 
 
 class PretrainSchedule(_Frozen):
     """Offline SAC on a dataset of simulated days."""
 
-    dataset: str
-    epochs: float = Field(gt=0)
+    dataset: str = Field(description="a shipped dataset config's name (offline_data/NAME) or a folder (data.locate)")
+    epochs: float = Field(gt=0, allow_inf_nan=False)
     updates_per_iteration: int = Field(ge=1)
-    checkpoint_every_epochs: float = Field(gt=0)
+    checkpoint_every_epochs: float = Field(gt=0, allow_inf_nan=False)
 
     def dataset_path(self) -> Path:
-        return Path(self.dataset).expanduser().resolve()
+        from rllib_office.data.locate import dataset_location
+
+        return dataset_location(self.dataset)
 
     def dataset_rows(self) -> int:
         """Transitions in the dataset, as its metadata.json counts them."""
@@ -95,7 +101,9 @@ class PlanningSchedule(_Frozen):
 
     model: str = Field(description="planning model config: a name in tune_configs/planning/ or a YAML path")
     model_overrides: dict[str, Any] = Field(default_factory=dict, description="fields of that config to override")
-    initial_ratio: float = Field(ge=0, description="M_1: planning days per real day in the first blending iteration")
+    initial_ratio: float = Field(
+        ge=0, allow_inf_nan=False, description="M_1: planning days per real day in the first blending iteration"
+    )
     decay: float = Field(gt=0, le=1, description="beta: M_{i+1} = beta M_i")
 
 
@@ -113,7 +121,7 @@ class Experiment(_Frozen):
     description: str = ""
     scenario: str
     scenario_overrides: dict[str, Any] = Field(default_factory=dict)
-    seed: int
+    seed: int = Field(ge=0, description="RLlib's and numpy's seeds take no negative value")
     num_env_runners: int = Field(ge=0)
     sac: SACParams
     online: OnlineSchedule | None = None
@@ -159,18 +167,24 @@ class Experiment(_Frozen):
         if days >= o.real_days:
             raise ConfigError(f"{where}: {days} must be below online.real_days ({o.real_days}), or nothing is blended")
 
-    def check_paths(self) -> None:
-        """Files the run reads must exist now, not deep inside a Ray worker later."""
+    def check_paths(self, makeable: bool = False) -> None:
+        """Files the run reads must exist now, not deep inside a Ray worker later. `makeable`:
+        a missing dataset named by a shipped config is fine (a sweep generates it first)."""
         if self.pretrain is not None:
-            from rllib_office.data.metadata import read_metadata
+            from rllib_office.data.locate import check_readable, dataset_name, has_dataset
 
             path = self.pretrain.dataset_path()
-            if not (path / "metadata.json").exists():
-                make = f"rllib-office dataset generate NAME --out {self.pretrain.dataset}"
+            name = dataset_name(self.pretrain.dataset)
+            if has_dataset(path):
+                try:
+                    check_readable(path)  # a dataset this code can read, its files all there
+                except ConfigError as exc:
+                    raise ConfigError(f"experiment {self.name!r}: pretrain.dataset: {exc}") from None
+            elif not (makeable and name is not None):
+                make = f"rllib-office dataset generate {name or f'NAME --out {self.pretrain.dataset}'}"
                 raise ConfigError(
                     f"experiment {self.name!r}: pretrain.dataset: {str(path)!r} holds no dataset; make it with `{make}`"
                 )
-            read_metadata(path)  # a dataset this code can read
         if self.init_from is not None:
             from rllib_office.orchestration.runs import final_checkpoint
 

@@ -14,8 +14,7 @@ from pathlib import Path
 
 import typer
 
-SWEEP = "quickstart"
-DATASET = "quickstart"
+SWEEP = "quickstart"  # tune_configs/sweeps/quickstart.yaml
 
 
 def _step(text: str) -> None:
@@ -25,6 +24,7 @@ def _step(text: str) -> None:
 def run_quickstart(out: Path, num_cpus: int | None = None) -> Path:
     """Runs every step into `out`; returns the report folder."""
     from rllib_office.data.generate import generate_dataset
+    from rllib_office.data.locate import dataset_location, has_dataset
     from rllib_office.orchestration.ray_setup import init_ray
     from rllib_office.orchestration.report import build_report
     from rllib_office.orchestration.sweep_config import load_sweep
@@ -40,19 +40,25 @@ def run_quickstart(out: Path, num_cpus: int | None = None) -> Path:
         s = load_scenario(name)
         typer.echo(baselines_table(s, all_baselines(s)))
 
+    resolved = load_sweep(SWEEP)  # validated before Ray starts
+    dataset = resolved.pretrain["pretrain"]["dataset"]  # the sweep's YAML names it (one home)
     init_ray(num_cpus=num_cpus)
-    data = out / "data" / DATASET
-    _step(f"2/4 offline dataset -> {data}")
-    if not (data / "metadata.json").exists():
-        generate_dataset(DATASET, data)
+    data = dataset_location(dataset)
+    _step(f"2/4 offline dataset {dataset!r} -> {data}")
+    if has_dataset(data):
+        typer.echo(f"kept: the dataset already in {data} (delete the folder to make it again)")
+    else:
+        generate_dataset(dataset, data)
 
     sweep_dir = out / "sweep"
-    resolved = load_sweep(SWEEP, {"pretrain": {"overrides": {"pretrain": {"dataset": str(data)}}}})
+    resume = (sweep_dir / SWEEP_FILE).exists()
     _step(
         f"3/4 sweep {SWEEP!r}: pretraining, then {resolved.trials} trials "
         f"({', '.join(resolved.labels.values())}; {resolved.real_days:,} real days in all) -> {sweep_dir}"
     )
-    run_sweep(resolved, sweep_dir, resume=(sweep_dir / SWEEP_FILE).exists())
+    if resume:
+        typer.echo(resumed_text(sweep_dir, resolved.trials))
+    run_sweep(resolved, sweep_dir, resume=resume)
 
     _step(f"4/4 report -> {sweep_dir / 'report'}")
     report = build_report(sweep_dir)
@@ -60,3 +66,18 @@ def run_quickstart(out: Path, num_cpus: int | None = None) -> Path:
     typer.echo(f"plots: {', '.join(str(p) for p in sorted(report.glob('*.png')))}")
     typer.echo(f"quickstart done in {time.time() - start:.0f} s")
     return report
+
+
+def resumed_text(sweep_dir: Path, trials: int) -> str:
+    """What a rerun keeps of an earlier one in `sweep_dir` and what it still runs."""
+    from rllib_office.orchestration.runs import SUMMARY
+    from rllib_office.orchestration.sweeps import TRIAL_FILE
+
+    finished = len(list(sweep_dir.glob(f"*/{TRIAL_FILE}")))
+    pretrained = (sweep_dir / "pretrain" / SUMMARY).exists()
+    kept = [f"the pretraining in {sweep_dir / 'pretrain'}"] if pretrained else []
+    kept.append(f"{finished} of {trials} finished trials")
+    runs = [] if pretrained else ["the pretraining (from its last checkpoint, if any)"]
+    if finished < trials:
+        runs.append(f"the {trials - finished} other trials (each from its last checkpoint, if any)")
+    return f"resuming {sweep_dir}: kept {', '.join(kept)}; runs {' and '.join(runs) or 'nothing more'}"

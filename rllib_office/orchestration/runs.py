@@ -39,8 +39,9 @@ def final_checkpoint(run_dir: Path, field: str = "run") -> Path:
     return ckpt
 
 
-def progress_callback(total: int, unit: str, key: str):
-    """A Tune callback drawing a tqdm bar over real days (online) or simulated days (pretraining).
+def progress_callback(total: int, unit: str, key: str, desc: str):
+    """A Tune callback drawing a bar labelled `desc` over real days (online) or simulated days
+    (pretraining); a sweep's bar also names the trial whose evaluation it shows.
 
     Tune pickles its callbacks with the experiment state, so the bar is made lazily in the
     process that draws it and never pickled: a resumed run draws a fresh one.
@@ -58,17 +59,16 @@ def progress_callback(total: int, unit: str, key: str):
         def on_trial_result(self, iteration: int, trials: list, trial: Any, result: dict, **info: Any) -> None:
             self.done[trial.trial_id] = int(result.get(key, 0))
             if self.bar is None:
-                from tqdm import tqdm
+                from rllib_office.progress import progress_bar
 
                 # The first report starts the bar where it stands (a resumed run, DAgger's
                 # planning-model data days), so the rate counts only days trained from here.
-                self.bar = tqdm(
-                    total=total, initial=sum(self.done.values()), unit=unit, dynamic_ncols=True, smoothing=0.1
-                )
+                self.bar = progress_bar(total, desc, unit, initial=sum(self.done.values()), smoothing=0.1)
             self.bar.update(max(0, sum(self.done.values()) - self.bar.n))
             cost = result.get("eval_cost_usd_per_day")
             if cost is not None and cost == cost:  # NaN: no evaluation this iteration
-                self.bar.set_postfix(eval_usd_per_day=f"{cost:.2f}")
+                shown = {"trial": str(trial)} if len(self.done) > 1 else {}
+                self.bar.set_postfix(**shown, eval_usd_per_day=f"{cost:.2f}")
 
         def on_experiment_end(self, trials: list, **info: Any) -> None:
             if self.bar is not None:
@@ -103,10 +103,12 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
         name=exp.name,
         storage_path=str(storage),
         stop=stop,
-        checkpoint_config=tune.CheckpointConfig(checkpoint_frequency=every, checkpoint_at_end=True),
+        checkpoint_config=tune.CheckpointConfig(
+            checkpoint_frequency=every, checkpoint_at_end=True, num_to_keep=checkpoints_to_keep(exp)
+        ),
         failure_config=tune.FailureConfig(max_failures=0),
         verbose=0,
-        callbacks=[progress_callback(total, unit, key)] if progress else [],
+        callbacks=[progress_callback(total, unit, key, _bar_label(exp))] if progress else [],
     )
     start = time.time()
     path = storage / exp.name
@@ -122,6 +124,10 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
     checkpoints = sorted(str(Path(c.path)) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
     return finish_run(exp, out, ckpt, wall, {"checkpoints": checkpoints, "tune_experiment": str(path)})
+
+
+def _bar_label(exp: Experiment) -> str:
+    return f"pretraining {exp.name}" if exp.pretrain is not None else f"{exp.name} (real days)"
 
 
 def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra: dict | None = None) -> dict:
@@ -152,6 +158,12 @@ def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra
         summary["simulated_days"] += pre
     (out / SUMMARY).write_text(json.dumps(summary, indent=2))
     return summary
+
+
+def checkpoints_to_keep(exp: Experiment) -> int | None:
+    """Online runs keep their latest few checkpoints; a pretraining keeps every one (the
+    pretraining ablation fine-tunes several of them)."""
+    return exp.online.checkpoints_to_keep if exp.online is not None else None
 
 
 class Schedule(NamedTuple):

@@ -52,6 +52,13 @@ class Domain(_Frozen):
         given = [k for k in ("uniform", "loguniform", "randint", "choice") if getattr(self, k) is not None]
         if len(given) != 1:
             raise ValueError("give exactly one of uniform, loguniform, randint, choice")
+        bounds = self.uniform or self.loguniform or self.randint
+        if bounds is not None and not (math.isfinite(bounds[0]) and math.isfinite(bounds[1]) and bounds[0] < bounds[1]):
+            raise ValueError(f"{given[0]}: [low, high] with low < high, both finite (got {list(bounds)})")
+        if self.loguniform is not None and self.loguniform[0] <= 0:
+            raise ValueError(f"loguniform: low must be > 0 (got {self.loguniform[0]})")
+        if self.choice is not None and not self.choice:
+            raise ValueError("choice: give at least one value")
         return self
 
     def representatives(self) -> list[Any]:
@@ -95,8 +102,8 @@ class PretrainStage(_Frozen):
 
 
 class Resources(_Frozen):
-    cpu: float = Field(1.0, gt=0)
-    gpu: float = Field(0.0, ge=0)
+    cpu: float = Field(1.0, gt=0, allow_inf_nan=False)
+    gpu: float = Field(0.0, ge=0, allow_inf_nan=False)
 
 
 class Sweep(_Frozen):
@@ -201,7 +208,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
         labels[exp.name] = ref.label or exp.name
         needs_init[exp.name] = exp.init_from is not None
         if sweep.pretrain is None:
-            exp.check_paths()
+            exp.check_paths(makeable=True)
 
     pretrain = None
     if sweep.pretrain is not None:
@@ -213,7 +220,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
         pre = _validate(source, "pretrain.experiment", pretrain)
         if pre.pretrain is None:
             raise ConfigError(f"{source}: pretrain.experiment: {pre.name!r} is not a pretraining (kind {pre.kind!r})")
-        pre.check_paths()
+        pre.check_paths(makeable=True)  # a missing named dataset: run_sweep makes it
         if not any(needs_init.values()):
             raise ConfigError(f"{source}: pretrain: no experiment of the sweep takes `init_from`")
         if p.checkpoints != "final" and p.checkpoints > 1 and not all(needs_init.values()):

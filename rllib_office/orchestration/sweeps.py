@@ -53,6 +53,28 @@ def _pretrain_checkpoints(resolved: ResolvedSweep, out: Path, num_cpus: int | No
     return {c.name: str(c) for c in chosen}, final.name
 
 
+def make_missing_datasets(resolved: ResolvedSweep, progress: bool = True) -> list[Path]:
+    """Generate every named dataset the sweep's pretraining needs and does not find (one line
+    says so); a dataset given as a path must exist already (load_sweep checked)."""
+    from rllib_office.data.generate import generate_dataset
+    from rllib_office.data.locate import dataset_name, has_dataset
+    from rllib_office.orchestration.experiment import Experiment
+    from rllib_office.orchestration.runs import SUMMARY
+
+    p = resolved.sweep.pretrain
+    wanted = [] if p is None or (p.run and (Path(p.run) / SUMMARY).exists()) else [resolved.pretrain]
+    wanted += [e for e in resolved.experiments.values() if e.get("pretrain")]
+    made = []
+    for data in wanted:
+        exp = Experiment.model_validate(data)
+        path, name = exp.pretrain.dataset_path(), dataset_name(exp.pretrain.dataset)
+        if name is not None and not has_dataset(path) and path not in made:
+            print(f"dataset {name!r} is missing: making it in {path} (`rllib-office dataset generate {name}`)")
+            generate_dataset(name, path, progress=progress)
+            made.append(path)
+    return made
+
+
 def param_space(resolved: ResolvedSweep, checkpoint_names: list[str]) -> dict[str, Any]:
     """Tune's param space: the experiment, the grid's dimensions, the samples, the checkpoints."""
     from ray import tune
@@ -82,6 +104,15 @@ def _trial_resources(constants: dict[str, Any]):
     return resources
 
 
+def _to_keep(resolved: ResolvedSweep) -> int | None:
+    """Checkpoints each trial keeps: the most any of the sweep's experiments asks for."""
+    from rllib_office.orchestration.experiment import Experiment
+    from rllib_office.orchestration.runs import checkpoints_to_keep
+
+    keep = [checkpoints_to_keep(Experiment.model_validate(e)) for e in resolved.experiments.values()]
+    return None if None in keep else max(keep)
+
+
 def run_sweep(
     resolved: ResolvedSweep,
     out: Path,
@@ -108,20 +139,22 @@ def run_sweep(
             raise ConfigError(f"--resume: {out} holds a sweep of another config; choose another folder")
     out.mkdir(parents=True, exist_ok=True)
     init_ray(num_cpus=num_cpus)
+    make_missing_datasets(resolved, progress)
     checkpoints, final = ({}, None) if resolved.sweep.pretrain is None else _pretrain_checkpoints(resolved, out, None)
     constants = SweepConstants(resolved=resolved, checkpoints=checkpoints, final_checkpoint=final)
     saved.write_text(json.dumps(constants.model_dump(mode="json"), indent=2))
 
     plain = constants.model_dump(mode="json")
     trainable = tune.with_resources(tune.with_parameters(SweepTrial, constants=plain), _trial_resources(plain))
-    callbacks = [progress_callback(resolved.real_days, "day", REAL_DAYS)] if progress else []
+    label = f"sweep {resolved.sweep.name} ({resolved.trials} trials, real days)"
+    callbacks = [progress_callback(resolved.real_days, "day", REAL_DAYS, label)] if progress else []
     if tune.Tuner.can_restore(out):
         tuner = tune.Tuner.restore(str(out), trainable=trainable, resume_errored=True)
     else:
         run_config = tune.RunConfig(
             name=out.name,
             storage_path=str(out.parent),
-            checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True),
+            checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=_to_keep(resolved)),
             failure_config=tune.FailureConfig(max_failures=0),
             verbose=0,
             callbacks=callbacks,

@@ -21,14 +21,14 @@ class PlanningModelConfig(BaseModel):
 
     scenario: str
     scenario_overrides: dict[str, Any] = Field(default_factory=dict)
-    seed: int
+    seed: int = Field(ge=0)
     data_days: int = Field(ge=2, description="real days it is fit on; the held-out days are among them")
     heldout_days: int = Field(ge=1)
     hidden: int = Field(ge=1)
     layers: int = Field(ge=1)
     activation: Literal["relu", "tanh", "elu", "silu"]
-    lr: float = Field(gt=0)
-    weight_decay: float = Field(ge=0)
+    lr: float = Field(gt=0, allow_inf_nan=False)
+    weight_decay: float = Field(ge=0, allow_inf_nan=False)
     max_epochs: int = Field(ge=1)
     batch_size: int = Field(ge=1)
     patience_epochs: int = Field(ge=1)

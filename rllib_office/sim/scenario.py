@@ -114,10 +114,10 @@ class Scenario(_Frozen):
     people: int = Field(ge=1)
     billed_people: float = Field(gt=0.0, allow_inf_nan=False)
     heterogeneity_sd: float = Field(ge=0.0, allow_inf_nan=False)
-    people_seed: int
+    people_seed: int = Field(ge=0)
     baseline_wh: list[float]
-    floor_fraction: float = Field(ge=0.0, le=1.0)
-    ceiling_fraction: float = Field(ge=0.0, le=1.0)
+    floor_fraction: float = Field(ge=0.0, le=1.0, allow_inf_nan=False)
+    ceiling_fraction: float = Field(ge=0.0, le=1.0, allow_inf_nan=False)
     tariff_usd_per_kwh: list[float]
     points_max: float = Field(gt=0.0, allow_inf_nan=False)
     response: ResponseName

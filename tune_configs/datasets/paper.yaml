@@ -2,7 +2,7 @@
 # type, each environment variant with its own multiplier drawn around the published 10.
 # Source: the officelearn-2021 scenario, whose target ("real") office is its curtail_shift_2021
 # workers; the dataset uses the scenario's deterministic 2021 workers instead.
-#   rllib-office dataset generate paper --out offline_data/paper
+#   rllib-office dataset generate paper      (into offline_data/paper)
 id: paper
 version: 1
 description: >-

@@ -1,6 +1,6 @@
 # The quickstart's dataset: 30,000 random-behaviour days (smoke's shape, ten times the rows),
 # made in seconds, enough for a pretraining that beats TOU from the first real day.
-#   rllib-office dataset generate quickstart --out offline_data/quickstart
+#   rllib-office dataset generate quickstart      (into offline_data/quickstart)
 extends: smoke.yaml
 id: quickstart
 description: >-

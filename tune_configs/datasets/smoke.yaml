@@ -1,6 +1,6 @@
 # A few thousand rows shaped like `paper` (same scenario, responses, range, behaviour), made in
 # seconds: for tests and for trying the offline pipeline end to end.
-#   rllib-office dataset generate smoke --out offline_data/smoke
+#   rllib-office dataset generate smoke      (into offline_data/smoke)
 id: smoke
 version: 1
 description: >-

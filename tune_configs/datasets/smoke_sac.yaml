@@ -1,6 +1,6 @@
 # The smoke dataset with the `sac` behaviour: each variant's days are the actions of a SAC run
 # training in that variant, as the original work recorded its pretraining data.
-#   rllib-office dataset generate smoke_sac --out offline_data/smoke_sac
+#   rllib-office dataset generate smoke_sac      (into offline_data/smoke_sac)
 extends: smoke.yaml
 id: smoke_sac
 description: >-

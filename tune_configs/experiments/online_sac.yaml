@@ -12,3 +12,4 @@ online:
   eval_every_days: 50           # the deterministic policy, evaluated (never counted as data)
   eval_days: 1                  # the office is deterministic: one day tells its cost
   checkpoint_every_iterations: 20
+  checkpoints_to_keep: 2         # older ones are deleted (a 4,000-day run kept 104 MB of them)

@@ -4,7 +4,7 @@ name: pretrain_sac
 kind: pretrain_sac
 description: SAC trained offline on tune_configs/datasets/paper.yaml's dataset.
 pretrain:
-  dataset: offline_data/paper   # rllib-office dataset generate tune_configs/datasets/paper.yaml --out offline_data/paper
+  dataset: paper   # offline_data/paper: rllib-office dataset generate paper (a sweep makes it if missing)
   epochs: 15
   updates_per_iteration: 100
   checkpoint_every_epochs: 1    # the ablation fine-tunes several of these

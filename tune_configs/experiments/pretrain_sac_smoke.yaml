@@ -2,7 +2,7 @@
 extends: pretrain_sac.yaml
 name: pretrain_sac_smoke
 pretrain:
-  dataset: offline_data/smoke   # rllib-office dataset generate tune_configs/datasets/smoke.yaml --out offline_data/smoke
+  dataset: smoke   # offline_data/smoke: rllib-office dataset generate smoke (a sweep makes it if missing)
   epochs: 2
   updates_per_iteration: 20
   checkpoint_every_epochs: 1

@@ -1,5 +1,5 @@
 # paper_figure in minutes: the smoke experiments, one seed, a smoke pretraining in OUT/pretrain.
-#   rllib-office dataset generate smoke --out offline_data/smoke
+#   (the smoke dataset, offline_data/smoke, is made by the sweep if missing)
 #   rllib-office sweep paper_figure_smoke --out results/sweeps/paper_figure_smoke
 name: paper_figure_smoke
 description: paper_figure's four controllers on smoke budgets, one seed.

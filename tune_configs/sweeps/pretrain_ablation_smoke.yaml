@@ -1,5 +1,5 @@
 # pretrain_ablation in minutes: 2 checkpoints of a smoke pretraining (in OUT/pretrain), one seed.
-#   rllib-office dataset generate smoke --out offline_data/smoke
+#   (the smoke dataset, offline_data/smoke, is made by the sweep if missing)
 #   rllib-office sweep pretrain_ablation_smoke --out results/sweeps/pretrain_ablation_smoke
 name: pretrain_ablation_smoke
 description: pretrain_ablation on smoke budgets, 2 checkpoints x 1 seed.

@@ -16,7 +16,7 @@ pretrain:
   overrides:
     name: pretrain_sac_quickstart
     pretrain:
-      dataset: offline_data/quickstart   # rllib-office dataset generate quickstart --out offline_data/quickstart
+      dataset: quickstart   # offline_data/quickstart, made by the sweep if missing
       epochs: 10
       updates_per_iteration: 50
       checkpoint_every_epochs: 2

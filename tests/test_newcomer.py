@@ -1,0 +1,145 @@
+"""A newcomer's first hour: every mistake is one line and exit 2 before Ray starts, with nothing
+written into --out; the commands agree on where a named dataset lives; the help reads as help."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from rllib_office.cli import app
+from rllib_office.data.locate import DATA_ENV, dataset_location
+
+ROOT = Path(__file__).resolve().parents[1]
+EXPERIMENTS = ROOT / "tune_configs" / "experiments"
+ONLINE = str(EXPERIMENTS / "online_sac_smoke.yaml")
+PRETRAIN = str(EXPERIMENTS / "pretrain_sac_smoke.yaml")
+
+
+@pytest.fixture()
+def damaged_dataset(tmp_path: Path) -> Path:
+    """A dataset folder whose metadata.json is whole but one of the files it lists is gone."""
+    from rllib_office.data.metadata import REQUIRED_KEYS
+    from rllib_office.data.schema import SCHEMA_VERSION
+
+    folder = tmp_path / "damaged"
+    folder.mkdir()
+    meta = {key: None for key in REQUIRED_KEYS} | {"schema_version": SCHEMA_VERSION}
+    meta["files"] = [{"name": "part-00000-000.parquet", "rows": 10, "bytes": 100}]
+    (folder / "metadata.json").write_text(json.dumps(meta))
+    return folder
+
+
+def _damaged_metadata(tmp_path: Path) -> Path:
+    folder = tmp_path / "torn"
+    folder.mkdir()
+    (folder / "metadata.json").write_text('{"dataset_id": "smoke", "files": [')
+    return folder
+
+
+# (what the newcomer got wrong, the command after `rllib-office`, a fragment of the one line)
+MISTAKES = [
+    ("wrong scenario", ["train", ONLINE, "--set", "scenario=officelearn-2012"], "unknown scenario 'officelearn-2012'"),
+    ("wrong file", ["train", "tune_configs/experiments/online_sac_smok.yaml"], "does not exist"),
+    ("unknown field", ["train", ONLINE, "--set", "online.real_dayz=100"], "did you mean 'real_days'?"),
+    ("negative seed", ["train", ONLINE, "--set", "seed=-1"], "seed: Input should be greater than or equal to 0"),
+    ("negative --num-cpus", ["train", ONLINE, "--num-cpus", "-2"], "--num-cpus: a number of CPUs >= 1"),
+    ("gamma above 1", ["train", ONLINE, "--set", "sac.gamma=1.5"], "sac.gamma: Input should be less than or equal"),
+    ("infinite lr", ["train", ONLINE, "--set", "sac.actor_lr=.inf"], "sac.actor_lr: Input should be a finite number"),
+    ("adam beta of 1", ["train", ONLINE, "--set", "sac.adam_betas=[0.9,1.0]"], "sac.adam_betas.1"),
+    ("missing dataset", ["train", PRETRAIN, "--set", "pretrain.dataset=./no/such/data"], "holds no dataset"),
+    ("missing named dataset", ["train", PRETRAIN], "make it with `rllib-office dataset generate smoke`"),
+    ("damaged dataset", ["train", PRETRAIN, "--set", "pretrain.dataset={damaged}"], "the dataset is damaged"),
+    ("torn metadata", ["train", PRETRAIN, "--set", "pretrain.dataset={torn}"], "not valid JSON"),
+    ("wrong sweep field", ["sweep", "paper_figure_smoke", "--set", "grid.sead=[0]"], "sead: unknown field"),
+    ("unknown sweep key", ["sweep", "paper_figure_smoke", "--set", "max_concurent_trials=2"], "did you mean"),
+    ("negative seed in a grid", ["sweep", "two_stage_smoke", "--set", "grid.seed=[0,-1]"], "seed=-1"),
+    ("sweep --num-cpus 0", ["sweep", "two_stage_smoke", "--num-cpus", "0"], "--num-cpus"),
+    ("empty loguniform", ["sweep", "two_stage_smoke", "--set", "sample={sac.actor_lr: {loguniform: [0, 1]}}"], "> 0"),
+    ("unknown dataset config", ["dataset", "generate", "smok"], "unknown name 'smok'"),
+]
+
+
+@pytest.mark.parametrize(("what", "args", "says"), MISTAKES, ids=[m[0] for m in MISTAKES])
+def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
+    what, args, says, tmp_path, damaged_dataset, monkeypatch
+):
+    import ray
+
+    monkeypatch.setenv(DATA_ENV, str(tmp_path / "no_datasets_here"))  # named datasets: none made yet
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "out"
+    torn = _damaged_metadata(tmp_path)
+    args = [a.replace("{damaged}", str(damaged_dataset)).replace("{torn}", str(torn)) for a in args]
+    result = CliRunner().invoke(app, [*args, "--out", str(out)])
+    assert result.exit_code == 2, (what, result.output, result.exception)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("rllib-office: error: "), result.stderr
+    assert says in lines[0], lines[0]
+    assert not out.exists(), f"{what}: wrote into --out"
+    assert not ray.is_initialized(), f"{what}: Ray started"
+
+
+def test_named_datasets_live_in_one_place(tmp_path, monkeypatch):
+    """The quickstart's sweep names its dataset; the data root decides its folder for every command."""
+    from rllib_office.orchestration.sweep_config import load_sweep
+
+    monkeypatch.setenv(DATA_ENV, str(tmp_path))
+    resolved = load_sweep("quickstart")  # a missing named dataset is fine: the sweep makes it
+    name = resolved.pretrain["pretrain"]["dataset"]
+    assert dataset_location(name) == tmp_path / "quickstart"
+    assert dataset_location("./quickstart") == (Path.cwd() / "quickstart").resolve()  # a path stays a path
+
+
+def _help(*args: str) -> str:
+    """The help text of `rllib-office ARGS --help`, as words (rich's boxes and wrapping removed)."""
+    out = CliRunner().invoke(app, [*args, "--help"]).output
+    return " ".join(out.replace("│", " ").split())
+
+
+def test_help_shows_flags_as_flags_and_speaks_to_a_user():
+    top = _help()
+    assert "Start with `rllib-office quickstart`" in top and "one short function" not in top
+    sweep = _help("sweep")
+    assert "--resume Continue" in sweep and "<bool>" not in sweep
+    assert "--num-cpus <int>" in sweep  # an option that takes a value still shows its type
+    quick = _help("quickstart")
+    assert "offline_data/quickstart" in quick and "OUT/sweep/report" in quick and "results.md" in quick
+
+
+def test_ls_lists_a_tune_experiment_by_a_relative_path(ray_session, tmp_path, monkeypatch):
+    """`rllib-office ls DIR` reads a Tune experiment folder given relative to the working folder
+    (`tune ls` hands a relative path to pyarrow, which refuses it)."""
+    from ray import tune
+
+    def trainable(config):
+        tune.report({"score": config["x"]})
+
+    tuner = tune.Tuner(
+        trainable,
+        param_space={"x": tune.grid_search([1, 2])},
+        run_config=tune.RunConfig(name="exp", storage_path=str(tmp_path / "sweeps"), verbose=0),
+    )
+    tuner.fit()
+    monkeypatch.chdir(tmp_path)
+    result = CliRunner().invoke(app, ["ls", "sweeps/exp"])
+    assert result.exit_code == 0, (result.output, result.exception)
+    assert "config/x" in result.output and result.output.count("_0000") == 2, result.output
+    missing = CliRunner().invoke(app, ["ls", "sweeps"])  # no experiment there: one line
+    assert missing.exit_code == 2 and "holds no Tune experiment" in missing.stderr
+
+
+def test_a_sweep_makes_a_missing_named_dataset(ray_session, tmp_path, monkeypatch, capsys):
+    from rllib_office.orchestration.sweep_config import load_sweep
+    from rllib_office.orchestration.sweeps import make_missing_datasets
+
+    monkeypatch.setenv(DATA_ENV, str(tmp_path))
+    resolved = load_sweep("pretrain_ablation_smoke")
+    made = make_missing_datasets(resolved, progress=False)
+    assert made == [tmp_path / "smoke"] and (tmp_path / "smoke" / "metadata.json").exists()
+    assert "dataset 'smoke' is missing: making it in" in capsys.readouterr().out
+    assert make_missing_datasets(resolved, progress=False) == []  # there now: kept
+    shutil.rmtree(tmp_path / "smoke")
