@@ -2,7 +2,8 @@
 
 On a terminal a bar redraws in place. When stderr is not a terminal (`main.sh > log`, a Ray job's
 log, CI), tqdm's redraws would pile up as carriage returns on one line of the file; there the bar
-prints one plain line at most every LOG_INTERVAL_S seconds (and its last state at the end).
+prints one plain line at most every LOG_INTERVAL_S seconds (and its last state at the end); a
+caller that sets a postfix passes `refresh=False`, or each call would print a line.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import sys
 from typing import Any, TextIO
 
 LOG_INTERVAL_S = 30.0  # seconds between two lines of a bar in a log file
+LOG_FORMAT = "{desc}: {percentage:3.0f}% {n_fmt}/{total_fmt} [{elapsed}<{remaining}, {rate_fmt}{postfix}]"
 
 
 class _Lines:
@@ -35,4 +37,5 @@ def progress_bar(total: int, desc: str, unit: str, **kwargs: Any):
     stream = sys.stderr
     if stream.isatty():
         return tqdm(total=total, desc=desc, unit=unit, dynamic_ncols=True, file=stream, **kwargs)
-    return tqdm(total=total, desc=desc, unit=unit, file=_Lines(stream), mininterval=LOG_INTERVAL_S, ncols=100, **kwargs)
+    kwargs = {"mininterval": LOG_INTERVAL_S, "bar_format": LOG_FORMAT, **kwargs}
+    return tqdm(total=total, desc=desc, unit=unit, file=_Lines(stream), **kwargs)

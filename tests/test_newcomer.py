@@ -143,3 +143,62 @@ def test_a_sweep_makes_a_missing_named_dataset(ray_session, tmp_path, monkeypatc
     assert "dataset 'smoke' is missing: making it in" in capsys.readouterr().out
     assert make_missing_datasets(resolved, progress=False) == []  # there now: kept
     shutil.rmtree(tmp_path / "smoke")
+
+
+def test_the_report_explains_the_gap_between_deployed_and_policy_costs():
+    import pandas as pd
+
+    from rllib_office.orchestration.report_tables import Trial, group_figures
+    from rllib_office.orchestration.report_text import group_lines, shows_markdown
+    from rllib_office.sim.baselines import all_baselines
+    from rllib_office.sim.scenario import load_scenario
+
+    scenario = load_scenario("officelearn-2021")
+    base = all_baselines(scenario)
+    tou, oracle = base["tou"].usd_per_day, base["oracle"].usd_per_day
+
+    def trial(group: str, deployed: float, policy: float) -> Trial:
+        days = pd.DataFrame({"day": range(200), "cost_usd": [deployed] * 200, "co2_kg": [2.0] * 200})
+        evals = pd.DataFrame({"day": [0, 100, 200], "cost_usd": [policy] * 3})
+        summary = {"window_days": 50, "tou_usd_per_day": tou, "oracle_usd_per_day": oracle}
+        summary |= {"oracle_usd_per_year": base["oracle"].usd_per_year, "simulated_days": 0, "wall_time_s": 1.0}
+        return Trial(group=group, kind="online_sac", summary=summary, days=days, evals=evals)
+
+    explores = [trial("Explorer", tou + 20, tou - 5)]
+    lines = group_lines(explores, scenario, base)
+    md = shows_markdown(lines, group_figures(explores, scenario), base, 50, "Explorer above TOU.")
+    assert "## What a good run shows\n\nExplorer above TOU." in md
+    assert "data cost: never" in md and "exploration, paid for" in md
+    steady = [trial("Steady", tou - 5, tou - 5)]
+    md = shows_markdown(group_lines(steady, scenario, base), group_figures(steady, scenario), base, 50, "")
+    assert "data cost: 0 real days" in md and "below TOU" in md and "exploration, paid for" not in md
+    assert "What a good run shows" not in md
+
+
+def test_a_progress_bar_in_a_log_file_writes_a_few_plain_lines(capsys):
+    from rllib_office.progress import progress_bar
+
+    with progress_bar(1000, "pretraining x", "row", mininterval=0) as bar:  # not a tty under capsys
+        for _ in range(10):
+            bar.update(100)
+    err = capsys.readouterr().err
+    assert "\r" not in err and err.splitlines()[-1].startswith("pretraining x: 100%")
+    with progress_bar(1000, "pretraining x", "row") as bar:  # the default: a line per 30 s at most
+        for i in range(1000):
+            bar.set_postfix(eval_usd_per_day=i, refresh=False)
+            bar.update(1)
+    assert len(capsys.readouterr().err.splitlines()) <= 3
+
+
+def test_a_resumed_quickstart_says_what_it_kept_and_what_it_runs(tmp_path):
+    from rllib_office.orchestration.quickstart import resumed_text
+
+    (tmp_path / "pretrain").mkdir()
+    (tmp_path / "pretrain" / "summary.json").write_text("{}")
+    for name in ("SweepTrial_a", "SweepTrial_b"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "trial.json").write_text("{}")
+    text = resumed_text(tmp_path, 6)
+    assert "kept the pretraining" in text and "2 of 6 finished trials" in text and "the 4 other trials" in text
+    (tmp_path / "pretrain" / "summary.json").unlink()
+    assert "runs the pretraining" in resumed_text(tmp_path, 2) and "other trials" not in resumed_text(tmp_path, 2)

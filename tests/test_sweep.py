@@ -127,7 +127,7 @@ def test_report_of_the_smoke_sweep_equals_the_runs_tables(smoke_sweep):
         cost = pd.read_parquet(d / "days.parquet")["cost_usd"].to_numpy()
         w = summary["window_days"]
         converged = scenario.business_days_per_year * cost[-w:].mean() + scenario.social_game_usd_per_year
-        got = numbers[t["group"]]
+        got = numbers["groups"][t["group"]]
         assert got["converged_usd_per_year"]["mean"] == pytest.approx(converged)
         assert got["converged_usd_per_year"]["mean"] == pytest.approx(summary["final_usd_per_year"])
         assert got["cumulative_regret_usd"]["mean"] == pytest.approx(summary["regret_usd"])
@@ -136,7 +136,10 @@ def test_report_of_the_smoke_sweep_equals_the_runs_tables(smoke_sweep):
         row = next(line for line in md.splitlines() if line.startswith(f"| {t['group']} |"))
         assert f"{converged:,.0f}" in row and f"{summary['simulated_days']:,}" in row
     assert "source: officelearn-2021" in md and "the paper reports" in md
-    assert np.isfinite(numbers["Online SAC"]["co2_kg_per_year"]["mean"])
+    assert np.isfinite(numbers["groups"]["Online SAC"]["co2_kg_per_year"]["mean"])
+    assert numbers["scenario"] == "officelearn-2021" and numbers["source"] == "officelearn-2021"
+    assert numbers["baselines"]["tou"]["usd_per_year"] == pytest.approx(28_970, abs=1)
+    assert numbers["window_days"] == 100 and "## What this run shows" in md
 
 
 def _rows(trial_dir: Path) -> list[dict]:

@@ -7,7 +7,8 @@ groups trials by controller and parameters (seeds are the samples), and writes u
     cost_vs_real_days.png      deployed cost (trailing mean), mean ± standard error over seeds
     policy_vs_real_days.png    the deterministic policy's evaluations, mean ± standard error
     results.md                 the figures of `report_tables`, beside the paper's reported ones
-    results.json               the same figures, as numbers
+    results.json               the same figures, as numbers, with the scenario, its source,
+                               the baselines and the window (`groups`: group -> figures)
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import yaml
 
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.report_tables import COST_AT_DAYS, Trial, group_figures
+from rllib_office.orchestration.report_text import group_lines, shows_markdown
 from rllib_office.orchestration.sweep_config import Sweep
 from rllib_office.paths import CONFIG_DIR
 
@@ -119,10 +121,21 @@ def build_report(exp_dir: Path) -> Path:
     figures = group_figures(trials, scenario)
     out = exp_dir / REPORT_DIR
     out.mkdir(exist_ok=True)
-    (out / "results.md").write_text(results_markdown(trials, sweep, figures, base))
+    window = int(trials[0].summary["window_days"])
+    lines = group_lines(trials, scenario, base)
+    shows = shows_markdown(lines, figures, base, window, sweep.expect)
+    (out / "results.md").write_text(results_markdown(trials, sweep, figures, base) + "\n" + shows)
     numbers = {g: {k: vars(v) for k, v in stats.items()} for g, stats in figures.items()}
-    (out / "results.json").write_text(json.dumps(numbers, indent=2))
-    title = f"{sweep.name}: annual cost against real days"
-    plot_groups(trials, scenario, base, out / "cost_vs_real_days.png", "deployed", title)
-    plot_groups(trials, scenario, base, out / "policy_vs_real_days.png", "policy", title)
+    context = {
+        "sweep": sweep.name,
+        "scenario": scenario.name,
+        "source": trials[0].summary["source"],
+        "window_days": window,
+        "baselines": {name: b.as_dict() for name, b in base.items()},
+        "expect": " ".join(sweep.expect.split()),
+    }
+    (out / "results.json").write_text(json.dumps({**context, "groups": numbers, "shows": lines}, indent=2))
+    titles = {"deployed": "deployed cost against real days", "policy": "deterministic policy against real days"}
+    for curve, png in (("deployed", "cost_vs_real_days.png"), ("policy", "policy_vs_real_days.png")):
+        plot_groups(trials, scenario, base, out / png, curve, f"{sweep.name}: {titles[curve]}")
     return out

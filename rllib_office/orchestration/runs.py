@@ -64,11 +64,11 @@ def progress_callback(total: int, unit: str, key: str, desc: str):
                 # The first report starts the bar where it stands (a resumed run, DAgger's
                 # planning-model data days), so the rate counts only days trained from here.
                 self.bar = progress_bar(total, desc, unit, initial=sum(self.done.values()), smoothing=0.1)
-            self.bar.update(max(0, sum(self.done.values()) - self.bar.n))
             cost = result.get("eval_cost_usd_per_day")
             if cost is not None and cost == cost:  # NaN: no evaluation this iteration
                 shown = {"trial": str(trial)} if len(self.done) > 1 else {}
-                self.bar.set_postfix(**shown, eval_usd_per_day=f"{cost:.2f}")
+                self.bar.set_postfix(**shown, eval_usd_per_day=f"{cost:.2f}", refresh=False)
+            self.bar.update(max(0, sum(self.done.values()) - self.bar.n))  # redraws, as often as the bar allows
 
         def on_experiment_end(self, trials: list, **info: Any) -> None:
             if self.bar is not None:

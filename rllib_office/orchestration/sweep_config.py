@@ -111,6 +111,7 @@ class Sweep(_Frozen):
 
     name: str
     description: str = ""
+    expect: str = Field("", description="what a good run shows, in words: the report prints it beside the results")
     experiments: list[str | ExperimentRef] = Field(min_length=1)
     overrides: dict[str, Any] = Field(default_factory=dict, description="applied to every experiment")
     grid: dict[str, list[Any]] = Field(default_factory=dict, description="dotted field -> values (all combinations)")
