@@ -202,3 +202,14 @@ def test_a_resumed_quickstart_says_what_it_kept_and_what_it_runs(tmp_path):
     assert "kept the pretraining" in text and "2 of 6 finished trials" in text and "the 4 other trials" in text
     (tmp_path / "pretrain" / "summary.json").unlink()
     assert "runs the pretraining" in resumed_text(tmp_path, 2) and "other trials" not in resumed_text(tmp_path, 2)
+
+
+def test_the_configuration_reference_is_current():
+    """docs/configuration.md is generated from the models; a field added without regenerating it fails."""
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "config_reference.py"), "--check"], capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr

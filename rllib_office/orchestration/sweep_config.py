@@ -92,7 +92,9 @@ class PretrainStage(_Frozen):
     experiment: str
     run: str | None = None
     overrides: dict[str, Any] = Field(default_factory=dict)
-    checkpoints: Literal["final"] | int = "final"
+    checkpoints: Literal["final"] | int = Field(
+        "final", description="`final`, or N checkpoints evenly spaced along the pretraining (a grid dimension)"
+    )
 
     @model_validator(mode="after")
     def _positive(self) -> PretrainStage:
