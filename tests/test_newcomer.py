@@ -213,3 +213,16 @@ def test_the_configuration_reference_is_current():
         [sys.executable, str(ROOT / "scripts" / "config_reference.py"), "--check"], capture_output=True, text=True
     )
     assert out.returncode == 0, out.stderr
+
+
+def test_an_online_run_keeps_only_its_last_checkpoints(ray_session, tmp_path):
+    """checkpoints_to_keep: 2 of the 5 checkpoints of a 100-day run stay on disk, the last among them."""
+    from rllib_office.orchestration.experiment import load_experiment
+    from rllib_office.orchestration.runs import run_experiment
+
+    online = {"real_days": 100, "checkpoint_every_iterations": 2, "checkpoints_to_keep": 2}
+    exp = load_experiment(ONLINE, {"online": online})
+    summary = run_experiment(exp, tmp_path / "run", progress=False)
+    kept = sorted((tmp_path / "run" / "tune").glob("*/*/checkpoint_*"))
+    assert len(kept) == 2, kept
+    assert Path(summary["checkpoint"]) == kept[-1]
