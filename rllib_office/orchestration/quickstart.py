@@ -1,10 +1,11 @@
 """The README's main job: an end-to-end reproduction in miniature on Ray's embedded cluster.
 
-baselines of both scenarios -> a small offline dataset -> the `quickstart` sweep (a short
-pretraining, then Online against Offline-Online SAC, 2 seeds each) -> the report (PNGs and
-results.md beside the paper's figures). Every step is the same library call the full
-reproduction makes (`rllib-office sweep paper_figure`); only the configs are small. A rerun
-resumes: the dataset and finished trials are kept.
+baselines of both scenarios -> the `quickstart` dataset (offline_data/quickstart) -> the
+`quickstart` sweep (a short pretraining, then Online against Offline-Online SAC, 3 seeds each,
+3,000 real days) -> the report (PNGs and results.md beside the paper's figures, and what a good
+run shows: the sweep's `expect:`). Every step is the same library call the full reproduction
+makes (`rllib-office sweep paper_figure`); only the configs are small. A rerun resumes: the
+dataset, the pretraining and finished trials are kept, and it says so.
 """
 
 from __future__ import annotations

@@ -62,7 +62,8 @@ def shows_markdown(
         out.append(
             f"- {group}: deployed ${first:,.0f}/yr over its first {window} days and ${last:,.0f}/yr over its "
             f"last {window} ({side} TOU's ${tou:,.0f}; the oracle ${oracle:,.0f}, Flat ${flat:,.0f}); data cost: "
-            f"{dc} real days. Its deterministic policy: ${p0:,.0f}/yr at its first evaluation, "
+            f"{dc}{'' if dc == 'never' else ' real days'}. Its deterministic policy: ${p0:,.0f}/yr at its first "
+            "evaluation, "
             f"${p1:,.0f}/yr at its last."
         )
         gap = gap or (last > tou and p1 < tou)

@@ -1,11 +1,16 @@
 # The main job (rllib-office quickstart): Online against Offline-Online SAC, 3 seeds each,
 # 3,000 real days, after a short pretraining on the quickstart dataset; about 10 minutes on
-# 2 quiet cores. The same machinery as paper_figure, on a small budget.
+# 2 quiet cores (estimated; 36.5 min measured with the load average near 30: docs/quickstart.md).
+# The same machinery as paper_figure, on a small budget.
 name: quickstart
 description: Online against Offline-Online SAC on small budgets, 3 seeds each.
 expect: >-
-  Offline-Online SAC below TOU from day 0 (data cost 0) and its cost falling toward the oracle;
-  Online SAC above TOU (and above Flat) throughout: its exploration is paid for on the real office.
+  Online SAC above TOU throughout, near Flat (about $33,000-34,000/yr deployed by day 3,000):
+  its exploration is paid for on the real office. Offline-Online SAC at TOU's level from day 0
+  (about $28,700/yr over its first 100 days: the pretrained policy), far below Online SAC every
+  day, and falling toward the oracle (about $24,000/yr by day 3,000; TOU $28,970, oracle
+  $20,493), after a rise above TOU when fine-tuning starts (days 250 to 500) that makes its data
+  cost hundreds to a few thousand days rather than the paper's 0 (460, 1,562, 1,706 on seeds 0-2).
 experiments:
   - {config: online_sac, label: Online SAC}
   - {config: offline_online_sac, label: Offline-Online SAC}
