@@ -226,3 +226,13 @@ def test_an_online_run_keeps_only_its_last_checkpoints(ray_session, tmp_path):
     kept = sorted((tmp_path / "run" / "tune").glob("*/*/checkpoint_*"))
     assert len(kept) == 2, kept
     assert Path(summary["checkpoint"]) == kept[-1]
+
+
+def test_a_sweep_resumes_across_changed_words_but_not_changed_trials():
+    from rllib_office.orchestration.sweep_config import load_sweep
+    from rllib_office.orchestration.sweeps import _what_runs
+
+    base = load_sweep("quickstart").model_dump(mode="json")
+    reworded = load_sweep("quickstart", {"expect": "other words", "description": "x"}).model_dump(mode="json")
+    regridded = load_sweep("quickstart", {"grid": {"seed": [0, 1]}}).model_dump(mode="json")
+    assert _what_runs(base) == _what_runs(reworded) and _what_runs(base) != _what_runs(regridded)

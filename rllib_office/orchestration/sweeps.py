@@ -113,6 +113,12 @@ def _to_keep(resolved: ResolvedSweep) -> int | None:
     return None if None in keep else max(keep)
 
 
+def _what_runs(resolved: dict[str, Any]) -> dict[str, Any]:
+    """A saved sweep without what changes no trial: its file's path and its words."""
+    words = {"description": None, "expect": None}
+    return {**resolved, "source": None, "sweep": {**resolved["sweep"], **words}}
+
+
 def run_sweep(
     resolved: ResolvedSweep,
     out: Path,
@@ -135,7 +141,7 @@ def run_sweep(
         raise ConfigError(f"--out: {out} holds a sweep already; pass --resume to continue it, or choose another folder")
     if saved.exists():
         before = json.loads(saved.read_text())["resolved"]
-        if {**before, "source": None} != {**resolved.model_dump(mode="json"), "source": None}:
+        if _what_runs(before) != _what_runs(resolved.model_dump(mode="json")):
             raise ConfigError(f"--resume: {out} holds a sweep of another config; choose another folder")
     out.mkdir(parents=True, exist_ok=True)
     init_ray(num_cpus=num_cpus)
