@@ -8,10 +8,11 @@ groups trials by controller and parameters (seeds are the samples), and writes u
     policy_vs_real_days.png    the deterministic policy's evaluations, mean ± standard error
     cost_first_1000_days.png   the deployed cost over the first 1,000 real days (the cost of learning)
     results.md                 the figures of `report_tables`, beside the paper's reported ones
-    results.json               the same figures, as numbers
+    results.json               the same figures, as numbers, with the scenario, its source,
+                               the baselines and the window (`groups`: group -> figures)
 
 A sweep over several offices (`grid: scenario: [...]`, e.g. harder_offices) gets a table per
-office in results.md (results.json keyed by office) and the two PNGs per office
+office in results.md (results.json keyed by office) and the PNGs per office
 (`cost_vs_real_days_OFFICE.png`), each against that office's own TOU, Flat and oracle.
 """
 
@@ -26,6 +27,7 @@ import yaml
 
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.report_tables import COST_AT_DAYS, REGRET_AT_DAYS, Trial, group_figures
+from rllib_office.orchestration.report_text import group_lines, shows_markdown
 from rllib_office.orchestration.sweep_config import Sweep
 from rllib_office.paths import CONFIG_DIR
 
@@ -152,50 +154,65 @@ def _offices(exp_dir: Path, trials: list[Trial]) -> dict[str, Any]:
 
 def build_report(exp_dir: Path) -> Path:
     """Write the PNGs, results.md and results.json under `exp_dir/report/`; returns that folder."""
-    from rllib_office.orchestration.report_plot import plot_groups
-    from rllib_office.sim.baselines import all_baselines
-    from rllib_office.sim.scenario import load_scenario
-
     exp_dir = exp_dir.resolve()
     trials, sweep = load_trials(exp_dir)
     offices = _offices(exp_dir, trials)
     if len(offices) > 1:
         return _build_office_reports(exp_dir, trials, sweep, offices)
-    exp = json.loads(next(exp_dir.glob("*/experiment.json")).read_text())
-    scenario = load_scenario(exp["scenario"], **exp["scenario_overrides"])
-    base = all_baselines(scenario)
-    figures = group_figures(trials, scenario)
+    (scenario,) = offices.values()
     out = exp_dir / REPORT_DIR
     out.mkdir(exist_ok=True)
-    (out / "results.md").write_text(results_markdown(trials, sweep, figures, base))
-    numbers = {g: {k: vars(v) for k, v in stats.items()} for g, stats in figures.items()}
+    md, numbers = _office_report(out, trials, sweep, scenario)
+    (out / "results.md").write_text(md)
     (out / "results.json").write_text(json.dumps(numbers, indent=2))
-    title = f"{sweep.name}: annual cost against real days"
-    plot_groups(trials, scenario, base, out / "cost_vs_real_days.png", "deployed", title)
-    plot_groups(trials, scenario, base, out / "policy_vs_real_days.png", "policy", title)
-    first = f"{sweep.name}: annual cost over the first {FIRST_DAYS:,} real days"
-    plot_groups(trials, scenario, base, out / f"cost_first_{FIRST_DAYS}_days.png", "deployed", first, FIRST_DAYS)
     return out
+
+
+def _office_report(out: Path, trials: list[Trial], sweep: Sweep, scenario: Any, office: str = "") -> tuple[str, dict]:
+    """One office's results.md text and results.json object, and its PNGs (named for `office`
+    when the sweep ran several)."""
+    from rllib_office.orchestration.report_plot import plot_groups
+    from rllib_office.sim.baselines import all_baselines
+
+    base = all_baselines(scenario)
+    figures = group_figures(trials, scenario)
+    window = int(trials[0].summary["window_days"])
+    lines = group_lines(trials, scenario, base)
+    md = (
+        results_markdown(trials, sweep, figures, base)
+        + "\n"
+        + shows_markdown(lines, figures, base, window, sweep.expect)
+    )
+    numbers = {
+        "sweep": sweep.name,
+        "scenario": scenario.name,
+        "source": trials[0].summary["source"],
+        "window_days": window,
+        "baselines": {name: b.as_dict() for name, b in base.items()},
+        "expect": " ".join(sweep.expect.split()),
+        "groups": {g: {k: vars(v) for k, v in stats.items()} for g, stats in figures.items()},
+        "shows": lines,
+    }
+    name, suffix = (f"{sweep.name}, {office}", f"_{office}") if office else (sweep.name, "")
+    titles = {"deployed": "deployed cost against real days", "policy": "deterministic policy against real days"}
+    for curve, png in (("deployed", "cost_vs_real_days"), ("policy", "policy_vs_real_days")):
+        plot_groups(trials, scenario, base, out / f"{png}{suffix}.png", curve, f"{name}: {titles[curve]}")
+    first = f"{name}: deployed cost over the first {FIRST_DAYS:,} real days"
+    plot_groups(
+        trials, scenario, base, out / f"cost_first_{FIRST_DAYS}_days{suffix}.png", "deployed", first, FIRST_DAYS
+    )
+    return md, numbers
 
 
 def _build_office_reports(exp_dir: Path, trials: list[Trial], sweep: Sweep, offices: dict[str, Any]) -> Path:
     """A sweep over several offices (`grid: scenario: [...]`): a table and figures per office."""
-    from rllib_office.orchestration.report_plot import plot_groups
-    from rllib_office.sim.baselines import all_baselines
-
     out = exp_dir / REPORT_DIR
     out.mkdir(exist_ok=True)
     sections, numbers = [f"# {sweep.name}: results", ""], {}
     for name, scenario in offices.items():
         here = [t for t in trials if t.summary["scenario"] == name]
-        base = all_baselines(scenario)
-        figures = group_figures(here, scenario)
-        table = results_markdown(here, sweep, figures, base).splitlines()
-        sections += [f"## {name}", "", *table[2:], ""]  # its own heading instead of the sweep's title
-        numbers[name] = {g: {k: vars(v) for k, v in stats.items()} for g, stats in figures.items()}
-        title = f"{sweep.name}, {name}: annual cost against real days"
-        plot_groups(here, scenario, base, out / f"cost_vs_real_days_{name}.png", "deployed", title)
-        plot_groups(here, scenario, base, out / f"policy_vs_real_days_{name}.png", "policy", title)
+        md, numbers[name] = _office_report(out, here, sweep, scenario, office=name)
+        sections += [f"## {name}", "", *md.splitlines()[2:], ""]  # its own heading instead of the sweep's title
     (out / "results.md").write_text("\n".join(sections))
     (out / "results.json").write_text(json.dumps(numbers, indent=2))
     return out

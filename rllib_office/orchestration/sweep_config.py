@@ -53,6 +53,13 @@ class Domain(_Frozen):
         given = [k for k in ("uniform", "loguniform", "randint", "choice") if getattr(self, k) is not None]
         if len(given) != 1:
             raise ValueError("give exactly one of uniform, loguniform, randint, choice")
+        bounds = self.uniform or self.loguniform or self.randint
+        if bounds is not None and not (math.isfinite(bounds[0]) and math.isfinite(bounds[1]) and bounds[0] < bounds[1]):
+            raise ValueError(f"{given[0]}: [low, high] with low < high, both finite (got {list(bounds)})")
+        if self.loguniform is not None and self.loguniform[0] <= 0:
+            raise ValueError(f"loguniform: low must be > 0 (got {self.loguniform[0]})")
+        if self.choice is not None and not self.choice:
+            raise ValueError("choice: give at least one value")
         return self
 
     def representatives(self) -> list[Any]:
@@ -86,7 +93,9 @@ class PretrainStage(_Frozen):
     experiment: str
     run: str | None = None
     overrides: dict[str, Any] = Field(default_factory=dict)
-    checkpoints: Literal["final"] | int = "final"
+    checkpoints: Literal["final"] | int = Field(
+        "final", description="`final`, or N checkpoints evenly spaced along the pretraining (a grid dimension)"
+    )
 
     @model_validator(mode="after")
     def _positive(self) -> PretrainStage:
@@ -96,8 +105,8 @@ class PretrainStage(_Frozen):
 
 
 class Resources(_Frozen):
-    cpu: float = Field(1.0, gt=0)
-    gpu: float = Field(0.0, ge=0)
+    cpu: float = Field(1.0, gt=0, allow_inf_nan=False)
+    gpu: float = Field(0.0, ge=0, allow_inf_nan=False)
 
 
 class Sweep(_Frozen):
@@ -105,6 +114,7 @@ class Sweep(_Frozen):
 
     name: str
     description: str = ""
+    expect: str = Field("", description="what a good run shows, in words: the report prints it beside the results")
     experiments: list[str | ExperimentRef] = Field(min_length=1)
     overrides: dict[str, Any] = Field(default_factory=dict, description="applied to every experiment")
     grid: dict[str, list[Any]] = Field(default_factory=dict, description="dotted field -> values (all combinations)")
@@ -202,7 +212,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
         labels[exp.name] = ref.label or exp.name
         needs_init[exp.name] = exp.init_from is not None
         if sweep.pretrain is None:
-            exp.check_paths()
+            exp.check_paths(makeable=True)
 
     pretrain = None
     if sweep.pretrain is not None:
@@ -214,7 +224,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
         pre = _validate(source, "pretrain.experiment", pretrain)
         if pre.pretrain is None:
             raise ConfigError(f"{source}: pretrain.experiment: {pre.name!r} is not a pretraining (kind {pre.kind!r})")
-        pre.check_paths()
+        pre.check_paths(makeable=True)  # a missing named dataset: run_sweep makes it
         if not any(needs_init.values()):
             raise ConfigError(f"{source}: pretrain: no experiment of the sweep takes `init_from`")
         if p.checkpoints != "final" and p.checkpoints > 1 and not all(needs_init.values()):

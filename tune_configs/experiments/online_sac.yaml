@@ -13,3 +13,4 @@ online:
   eval_days: 1                  # the office is deterministic: one day tells its cost
   checkpoint_every_iterations: 20
   explore_every_iterations: 1   # 1: the stochastic policy every day (RLlib's SAC); k: every k-th iteration, deterministic otherwise
+  checkpoints_to_keep: 2         # older ones are deleted (a 4,000-day run kept 104 MB of them)

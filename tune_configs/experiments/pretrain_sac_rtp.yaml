@@ -5,4 +5,4 @@ name: pretrain_sac_rtp
 description: SAC trained offline on tune_configs/datasets/rtp.yaml's dataset (varied price profiles).
 scenario: officelearn-2021-rtp  # the spaces of the data, and the office its policy is evaluated on
 pretrain:
-  dataset: offline_data/rtp     # rllib-office dataset generate rtp --out offline_data/rtp
+  dataset: rtp     # offline_data/rtp: rllib-office dataset generate rtp (a sweep makes it if missing)
