@@ -19,7 +19,9 @@ TOU, ORACLE = BASE["tou"].usd_per_day, BASE["oracle"].usd_per_day
 
 def _trial(cost: np.ndarray, group: str = "g", planning_days: int = 0, window: int = 10) -> Trial:
     n = len(cost)
-    days = pd.DataFrame({"day": np.arange(n), "cost_usd": cost, "co2_kg": np.full(n, 2.0)})
+    days = pd.DataFrame(
+        {"day": np.arange(n), "cost_usd": cost, "co2_kg": np.full(n, 2.0), "energy_kwh": np.full(n, 400.0)}
+    )
     evals = pd.DataFrame({"day": np.arange(0, n + 1, 10), "cost_usd": np.full(len(range(0, n + 1, 10)), 50.0)})
     summary = {
         "window_days": window,
@@ -81,3 +83,21 @@ def test_a_trial_that_never_beats_tou_is_counted_not_hidden():
     assert Stat.of([None, None]).text(",.0f", "never") == "never"
     above = _trial(np.full(200, TOU + 5.0))
     assert group_figures([above], SCENARIO)["g"]["data_cost_days"].text(",.0f", "never") == "never"
+
+
+def test_savings_against_flat_by_hand():
+    """officelearn-2021's Flat: $134.24/day, 500 workers x 1,262.74 Wh = 631.37 kWh/day, 37,230 kg
+    CO2/yr (0.52 lb/kWh x 250 days); a controller converged at $50/day and 400 kWh/day (2 kg
+    CO2/day, 500 kg/yr) saves $84.24/day, 231.4 kWh/day and 36,730 kg CO2/yr; TOU saves $58.36/day,
+    as the paper's $45/day (its office) is quoted beside."""
+    from rllib_office.orchestration.report import paper_figures, savings_markdown
+
+    cost = np.r_[np.full(50, 90.0), np.full(10, 50.0)]  # the last 10-day window at $50/day
+    figures = group_figures([_trial(cost)], SCENARIO)
+    _, paper, baselines = paper_figures("main")
+    lines = savings_markdown(figures, BASE, {"g": "offline_online_sac"}, paper, baselines["tou"])
+    row = next(line for line in lines if line.startswith("| g |"))
+    assert row == "| g | 50.00 | 84.24 | 400.0 | 231.4 | 36,730 | 78 |"
+    tou = next(line for line in lines if line.startswith("| TOU |"))
+    assert tou.split(" | ")[2] == "58.36" and tou.endswith("| 45 |")
+    assert next(line for line in lines if line.startswith("| FLAT |")).startswith("| FLAT | 134.24 | 0 | 631.4 |")

@@ -22,6 +22,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 import yaml
 
@@ -68,10 +69,12 @@ def load_trials(exp_dir: Path) -> tuple[list[Trial], Sweep]:
     return trials, SweepConstants.model_validate_json((exp_dir / SWEEP_FILE).read_text()).resolved.sweep
 
 
-def paper_figures(section: str) -> tuple[str, dict[str, dict[str, Any]]]:
-    """The paper's reported figures (tune_configs/paper_reported.yaml): its source, kind -> figures."""
+def paper_figures(section: str) -> tuple[str, dict[str, dict[str, Any]], dict[str, dict[str, Any]]]:
+    """The paper's reported figures (tune_configs/paper_reported.yaml): its source, kind ->
+    figures of the section, and baseline -> figures (none when the section is not the paper's)."""
     data = yaml.safe_load(PAPER_FILE.read_text())
-    return " ".join(data["source"].split()), data["sections"].get(section, {})
+    figures = data["sections"].get(section, {})
+    return " ".join(data["source"].split()), figures, data.get("baselines", {}) if figures else {}
 
 
 def _paper_text(fig: dict[str, Any]) -> str:
@@ -90,7 +93,7 @@ def _paper_text(fig: dict[str, Any]) -> str:
 def results_markdown(trials: list[Trial], sweep: Sweep, figures: dict[str, Any], baselines: dict) -> str:
     """The table of results.md: one row per group, the baselines, the paper's figures beside."""
     s = trials[0].summary
-    source, paper = paper_figures(sweep.paper)
+    source, paper, paper_baselines = paper_figures(sweep.paper)
     kinds = {t.group: t.kind for t in trials}
     seeds = {g: sum(1 for t in trials if t.group == g) for g in figures}
     lines = [
@@ -113,8 +116,66 @@ def results_markdown(trials: list[Trial], sweep: Sweep, figures: dict[str, Any],
         cells = {"converged_usd_per_year": f"{b.usd_per_year:,.0f}", "co2_kg_per_year": f"{b.co2_kg_per_year:,.0f}"}
         lines.append(f"| {name.upper()} | | " + " | ".join(cells.get(k, "") for k, _, _ in COLUMNS) + " | |")
     lines += _baseline_notes(baselines)
+    lines += savings_markdown(figures, baselines, kinds, paper, paper_baselines.get("tou", {}))
+    lines += data_days_markdown(trials)
     lines += ["", f"The paper's figures: {source}, quoted from its text in tune_configs/paper_reported.yaml."]
     return "\n".join(lines) + "\n"
+
+
+def savings_markdown(
+    figures: dict[str, Any], baselines: dict, kinds: dict[str, str], paper: dict[str, Any], paper_tou: dict
+) -> list[str]:
+    """Savings against Flat (no Social Game, workers at baseline), as the paper states its own:
+    $/day, kWh/day and kg CO2/yr saved, for TOU, each converged controller and the oracle."""
+    flat = baselines["flat"]
+    lines = [
+        "",
+        "## Savings against Flat (converged: the last window's mean)",
+        "",
+        "| controller | $/day | saved $/day | kWh/day | saved kWh/day | saved kg CO2/yr | the paper: saved $/day |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+
+    def row(name: str, usd: float, kwh: float, co2: float, said: Any) -> str:
+        saved = f"{flat.usd_per_day - usd:,.2f} | {kwh:,.1f} | {flat.kwh_per_day - kwh:,.1f} | "
+        return f"| {name} | {usd:,.2f} | {saved}{flat.co2_kg_per_year - co2:,.0f} | {said} |"
+
+    for name in ("tou", "oracle"):
+        b = baselines[name]
+        said = paper_tou.get("savings_usd_per_day", "") if name == "tou" else ""
+        lines.append(row(name.upper(), b.usd_per_day, b.kwh_per_day, b.co2_kg_per_year, said))
+    for group, stats in figures.items():
+        usd, kwh, co2 = (stats[k].mean for k in ("converged_usd_per_day", "converged_kwh_per_day", "co2_kg_per_year"))
+        if usd is not None:
+            lines.append(row(group, usd, kwh, co2, paper.get(kinds[group], {}).get("savings_usd_per_day", "")))
+    lines.append(f"| FLAT | {flat.usd_per_day:,.2f} | 0 | {flat.kwh_per_day:,.1f} | 0 | 0 | |")
+    return lines
+
+
+def data_days_markdown(trials: list[Trial]) -> list[str]:
+    """DAgger's model-data days: billed as TOU in the tables (the paper's assumption), and what
+    their random points really cost (summary.json's `data_days_account`)."""
+    per: dict[str, list[dict[str, float]]] = {}
+    for t in trials:
+        if "data_days_account" in t.summary:
+            per.setdefault(t.group, []).append(t.summary["data_days_account"])
+    if not per:
+        return []
+    lines = [
+        "",
+        "## DAgger's planning-model data days: billed as TOU, and what they really cost",
+        "",
+        "| controller | data days | billed as TOU $ | billed $/yr | at their random points' cost $ | real $/yr |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for group, accounts in per.items():
+        a = {k: float(np.mean([x[k] for x in accounts])) for k in accounts[0]}
+        lines.append(
+            f"| {group} | {a['data_days']:,.0f} | {a['data_days_billed_usd']:,.0f} | "
+            f"{a['data_days_billed_usd_per_year']:,.0f} | {a['data_days_real_usd']:,.0f} | "
+            f"{a['data_days_real_usd_per_year']:,.0f} |"
+        )
+    return lines
 
 
 def _baseline_notes(baselines: dict) -> list[str]:

@@ -61,11 +61,14 @@ def trial_figures(t: Trial, scenario: Scenario) -> dict[str, float | None]:
         out[f"cumulative_regret_usd_at_{d}"] = float((cost[:d] - oracle_day).sum()) if len(cost) >= d else None
     dc = data_cost_days(cost, float(t.summary["tou_usd_per_day"]), w)
     converged = float(annual_cost_usd(cost[-w:].mean(), scenario, True)) if len(cost) else None
+    kwh = t.days["energy_kwh"].to_numpy(float)
     co2 = float(annual_co2_kg(t.days["co2_kg"].to_numpy()[-w:].mean(), scenario)) if len(cost) else None
     out.update(
         {
             "data_cost_days": None if dc is None else float(dc),
             "converged_usd_per_year": converged,
+            "converged_usd_per_day": float(cost[-w:].mean()) if len(cost) else None,
+            "converged_kwh_per_day": float(kwh[-w:].mean()) if len(cost) else None,
             "regret_usd_per_year": None if converged is None else converged - float(t.summary["oracle_usd_per_year"]),
             "cumulative_regret_usd": float((cost - oracle_day).sum()),
             "co2_kg_per_year": co2,
