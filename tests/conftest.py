@@ -12,7 +12,7 @@ os.environ.setdefault("RAY_DEDUP_LOGS", "0")
 @pytest.fixture(scope="session")
 def ray_session():
     """A local Ray with 2 CPUs for the whole session, shut down at the end."""
-    from rllib_office.orchestration.ray_setup import init_ray
+    from rllib_office.ray_setup import init_ray
 
     ray = init_ray(num_cpus=2)
     yield ray

@@ -6,7 +6,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-import rllib_office  # noqa: F401  (registers the env with RLlib)
+import rllib_office  # noqa: F401  (registers the env with gymnasium, which RLlib falls back to)
 from rllib_office.data import schema
 from rllib_office.data.generate import generate_dataset
 from rllib_office.data.metadata import dataset_spaces, read_metadata, rllib_offline_kwargs

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import rllib_office  # noqa: F401  (registers the env)
+import rllib_office  # noqa: F401  (registers the env with gymnasium)
 from rllib_office.errors import ConfigError
 from rllib_office.sim.env import ENV_ID
 
@@ -134,6 +134,9 @@ def test_reset_rejects_options():
 def test_registered_with_rllib():
     from ray.tune.registry import ENV_CREATOR, _global_registry
 
+    from rllib_office.rl.sac import OfficeSACConfig
+
+    OfficeSACConfig()  # the suite's algorithm config registers the envs with Tune
     assert _global_registry.contains(ENV_CREATOR, ENV_ID)
     env = _global_registry.get(ENV_CREATOR, ENV_ID)({"scenario": "officelearn-2021"})
     assert env.scenario.name == "officelearn-2021"

@@ -116,7 +116,9 @@ def test_planning_env_has_the_target_spaces_and_rewards_predicted_energy(model, 
 def test_planning_env_is_in_tunes_registry(model, tmp_path):
     from ray.tune.registry import ENV_CREATOR, _global_registry
 
-    import rllib_office  # noqa: F401  (registers the envs)
+    from rllib_office.rl.registration import register
+
+    register()  # what every OfficeSACConfig does
 
     make = _global_registry.get(ENV_CREATOR, PLANNING_ENV_ID)
     env = make({"model": str(model.save(tmp_path / "pm"))})

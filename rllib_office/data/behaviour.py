@@ -5,7 +5,11 @@ A behaviour is a function of one environment variant that returns the actions of
 actions through `Office.evaluate` (the one place rewards are computed), so every behaviour's
 rewards are the environment's by construction. Behaviours live in a small name -> function
 registry; `random` ships here, and other packages add theirs with `register_behaviour`
-(`rllib_office.rl.behaviour` adds `sac`: the actions of a SAC run training in the variant).
+(`sac`, the actions of a SAC run training in the variant, lives in
+`rllib_office.orchestration.sac_behaviour`). Other packages name theirs as entry points of the
+group `rllib_office.behaviours` (a module that calls `register_behaviour` when imported): they
+are imported at the first lookup of a name not yet registered, so this package never imports
+them (the `sac` behaviour needs Ray and the suite's SAC; this module does not).
 
 The function runs inside a Ray task, so it must be importable (a module-level function) for Ray
 to ship it to the workers.
@@ -15,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from importlib.metadata import entry_points
 from typing import Any
 
 import numpy as np
@@ -38,6 +43,14 @@ class BehaviourContext:
 BehaviourFn = Callable[[BehaviourContext], np.ndarray]
 
 _REGISTRY: dict[str, tuple[BehaviourFn, type[BaseModel] | None]] = {}
+ENTRY_POINT_GROUP = "rllib_office.behaviours"
+
+
+def _load_entry_points(name: str | None = None) -> None:
+    """Import the modules that register behaviours (`name`'s alone, or all): each registers itself."""
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        if ep.name not in _REGISTRY and (name is None or ep.name == name):
+            ep.load()
 
 
 def register_behaviour(
@@ -54,11 +67,14 @@ def register_behaviour(
 
 
 def available_behaviours() -> list[str]:
+    _load_entry_points()
     return sorted(_REGISTRY)
 
 
 def get_behaviour(name: str) -> BehaviourFn:
     """The registered function; a ValueError (shown as one line by config validation) otherwise."""
+    if name not in _REGISTRY:
+        _load_entry_points(name)
     if name in _REGISTRY:
         return _REGISTRY[name][0]
     available = ", ".join(available_behaviours())

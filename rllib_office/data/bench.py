@@ -89,7 +89,7 @@ class _PeakSampler(threading.Thread):
 
 def bench_dataset(config: str, num_cpus: int | None = None) -> DatasetBench:
     """Generate `config` into a temporary folder beside the real datasets, timed; then delete it."""
-    from rllib_office.orchestration.ray_setup import init_ray
+    from rllib_office.ray_setup import init_ray
 
     sampler = _PeakSampler()
     sampler.start()

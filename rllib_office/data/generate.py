@@ -249,7 +249,7 @@ def _run_jobs(
     """The shards as Ray tasks (1 CPU each), a progress bar in rows; cancelled on any exception."""
     from tqdm import tqdm
 
-    from rllib_office.orchestration.ray_setup import init_ray
+    from rllib_office.ray_setup import init_ray
 
     ray = init_ray(num_cpus=num_cpus)
     task = ray.remote(num_cpus=1, max_retries=0)(run_shard)

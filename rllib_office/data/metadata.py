@@ -22,10 +22,10 @@ import gymnasium as gym
 import numpy as np
 import pyarrow as pa
 
-import rllib_office
 from rllib_office.data.errors import DatasetError
 from rllib_office.data.schema import METADATA_FILE, RLLIB_READ, SCHEMA_VERSION, arrow_schema
 from rllib_office.paths import PACKAGE_DIR
+from rllib_office.version import __version__
 
 # Keys that describe the run that made the dataset, not the dataset: left out of content_sha256.
 RUN_KEYS = ("created_at", "package_version", "git_commit", "git_dirty", "content_sha256")
@@ -81,7 +81,7 @@ def code_version() -> dict[str, Any]:
     commit = git("rev-parse", "HEAD")
     status = git("status", "--porcelain", "--untracked-files=no") if commit else None
     return {
-        "package_version": rllib_office.__version__,
+        "package_version": __version__,
         "git_commit": commit,
         "git_dirty": None if status is None else bool(status),
     }

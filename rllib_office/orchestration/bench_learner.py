@@ -84,7 +84,7 @@ def bench_learner(seconds: float = 20.0, dataset: str | None = None) -> LearnerB
 
     from rllib_office.data.generate import generate_dataset
     from rllib_office.orchestration.algo_config import algorithm_config
-    from rllib_office.orchestration.ray_setup import init_ray
+    from rllib_office.ray_setup import init_ray
 
     init_ray()
     online = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml")

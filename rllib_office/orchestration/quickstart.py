@@ -25,11 +25,11 @@ def _step(text: str) -> None:
 def run_quickstart(out: Path, num_cpus: int | None = None) -> Path:
     """Runs every step into `out`; returns the report folder."""
     from rllib_office.data.generate import generate_dataset
-    from rllib_office.orchestration.ray_setup import init_ray
     from rllib_office.orchestration.report import build_report
     from rllib_office.orchestration.sweep_config import load_sweep
     from rllib_office.orchestration.sweeps import SWEEP_FILE, run_sweep
     from rllib_office.orchestration.tables import baselines_table
+    from rllib_office.ray_setup import init_ray
     from rllib_office.sim.baselines import all_baselines
     from rllib_office.sim.scenario import load_scenario
 

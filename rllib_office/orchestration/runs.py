@@ -82,7 +82,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     from ray import tune
 
     from rllib_office.orchestration.algo_config import algorithm_config
-    from rllib_office.orchestration.ray_setup import init_ray
+    from rllib_office.ray_setup import init_ray
     from rllib_office.rl.sac import OfficeSAC
 
     out = out.resolve()

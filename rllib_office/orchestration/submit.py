@@ -18,8 +18,8 @@ import sys
 from pathlib import Path
 
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.ray_setup import _QUIET_ENV
 from rllib_office.paths import PACKAGE_DIR
+from rllib_office.ray_setup import _QUIET_ENV
 
 REPO_DIR = PACKAGE_DIR.parent
 # Never uploaded: big, machine-specific or generated (results and datasets live on the cluster's storage).

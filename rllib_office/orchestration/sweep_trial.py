@@ -44,8 +44,8 @@ class SweepTrial(tune.Trainable):
         import ray
 
         from rllib_office.orchestration.algo_config import algorithm_config
-        from rllib_office.orchestration.ray_setup import quiet_ray
         from rllib_office.orchestration.runs import final_checkpoint, schedule
+        from rllib_office.ray_setup import quiet_ray
 
         quiet_ray()
         self.exp = SweepConstants.model_validate(constants).trial_experiment(config)

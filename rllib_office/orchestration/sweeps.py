@@ -93,9 +93,9 @@ def run_sweep(
     """Run (or resume) the sweep into `out`; returns the trials' index (trials.json)."""
     from ray import tune
 
-    from rllib_office.orchestration.ray_setup import init_ray
     from rllib_office.orchestration.runs import progress_callback
     from rllib_office.orchestration.sweep_trial import SweepConstants, SweepTrial
+    from rllib_office.ray_setup import init_ray
     from rllib_office.rl.sac import REAL_DAYS
 
     out = out.resolve()

@@ -87,7 +87,7 @@ class PlanningModel(nn.Module):
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         torch.save(self.state_dict(), folder / WEIGHTS_FILE)
-        from rllib_office import __version__
+        from rllib_office.version import __version__
 
         meta = {"config": self.config.model_dump(mode="json"), "report": self.report, "code_version": __version__}
         (folder / METADATA_FILE).write_text(json.dumps(meta, indent=2))

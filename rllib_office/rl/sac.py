@@ -44,6 +44,7 @@ from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
 from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer
 from rllib_office.rl.module import SACMLPTorchRLModule
+from rllib_office.rl.registration import register as register_envs
 from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
 
 # Result keys of the suite (beside RLlib's): real days deployed and simulated days trained on.
@@ -65,6 +66,9 @@ class OfficeSACConfig(SACConfig):
 
     def __init__(self, algo_class: type | None = None) -> None:
         super().__init__(algo_class=algo_class or OfficeSAC)
+        # The suite's envs into Tune's registry (its env runners look them up there), before an
+        # Algorithm resolves `env`: every OfficeSAC, in a Tune trial too, starts from this config.
+        register_envs()
         self.updates_per_day = 1.0
         self.learning_starts_days = 256
         self.offline_updates_per_iteration = 100

@@ -1,0 +1,125 @@
+"""The package's import graph: no side effects that load Ray below rl/, no cycles between parts.
+
+The parts are the subpackages (sim, planning, data, rl, orchestration) and the top-level
+modules (cli, errors, paths, ...), the package root among them. Every import counts, the ones
+inside functions too: a lazy import still ties the two parts together.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import rllib_office
+
+PACKAGE = Path(rllib_office.__file__).parent
+
+
+def _part(module: str) -> str | None:
+    """`rllib_office.sim.env` -> `rllib_office.sim`; None outside the package."""
+    parts = module.split(".")
+    if parts[0] != "rllib_office":
+        return None
+    return ".".join(parts[:2])
+
+
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(rel[:-1] if rel[-1] == "__init__" else rel)
+
+
+def _imported(path: Path) -> set[str]:
+    """Every module `path` imports (`from rllib_office import x` names x when x is a module)."""
+    name = _module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join([*base, *([node.module] if node.module else [])])
+            else:
+                module = node.module or ""
+            found.add(module)
+            for alias in node.names:
+                sub = PACKAGE.parent / Path(*f"{module}.{alias.name}".split("."))
+                if sub.with_suffix(".py").exists() or (sub / "__init__.py").exists():
+                    found.add(f"{module}.{alias.name}")
+    return found
+
+
+def import_graph() -> dict[str, set[str]]:
+    """part -> the other parts it imports."""
+    graph: dict[str, set[str]] = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        src = _part(_module_name(path))
+        deps = {_part(m) for m in _imported(path)} - {None, src}
+        graph.setdefault(src, set()).update(deps)
+    return graph
+
+
+def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One cycle of `graph` as a path [a, b, ..., a], or None."""
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+    path: list[str] = []
+
+    def visit(node: str) -> list[str] | None:
+        state[node] = 1
+        path.append(node)
+        for dep in sorted(graph.get(node, ())):
+            if state.get(dep) == 1:
+                return path[path.index(dep) :] + [dep]
+            if dep not in state and (cycle := visit(dep)):
+                return cycle
+        path.pop()
+        state[node] = 2
+        return None
+
+    for node in sorted(graph):
+        if node not in state and (cycle := visit(node)):
+            return cycle
+    return None
+
+
+def test_no_import_cycle_between_parts():
+    graph = import_graph()
+    assert {"rllib_office.sim", "rllib_office.rl", "rllib_office.orchestration"} <= set(graph)
+    cycle = find_cycle(graph)
+    assert cycle is None, "import cycle: " + " -> ".join(cycle)
+
+
+def test_cycle_finder_finds_a_cycle():
+    assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+    assert find_cycle({"a": {"b"}, "b": set(), "c": {"a", "b"}}) is None
+
+
+def test_sim_and_planning_never_load_ray():
+    code = (
+        "import importlib, pkgutil, sys\n"
+        "import rllib_office.sim, rllib_office.planning\n"
+        "for pkg in (rllib_office.sim, rllib_office.planning):\n"
+        "    for m in pkgutil.iter_modules(pkg.__path__, pkg.__name__ + '.'):\n"
+        "        importlib.import_module(m.name)\n"
+        "import gymnasium as gym\n"
+        "gym.spec('rllib_office/OfficeLearn-v0'); gym.spec('rllib_office/OfficePlanning-v0')\n"
+        "loaded = sorted(m for m in sys.modules if m == 'ray' or m.startswith('ray.'))\n"
+        "assert not loaded, loaded[:5]\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+
+
+def test_sac_behaviour_is_found_without_importing_it_first():
+    code = (
+        "import sys\n"
+        "from rllib_office.data.behaviour import get_behaviour\n"
+        "assert 'rllib_office.orchestration.sac_behaviour' not in sys.modules\n"
+        "fn = get_behaviour('sac')\n"
+        "assert fn.__module__ == 'rllib_office.orchestration.sac_behaviour', fn.__module__\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
