@@ -52,6 +52,33 @@ class OfficeSACTorchLearner(SACTorchLearner):
         return out
 
     @override(SACTorchLearner)
+    def apply_gradients(self, gradients_dict: dict[str, Any]) -> None:
+        """RLlib's step, with one finiteness check of all gradients in place of two per tensor.
+
+        RLlib checks each gradient (and zeroes its non-finite values), then checks each parameter's
+        gradient again before stepping: about 80 small ops per update here. When all are finite
+        both checks pass, and one fused norm over all gradients says so (any inf or NaN makes it
+        non-finite); then each optimizer steps, as RLlib's path would. Otherwise, or with an lr
+        schedule or a grad scaler, RLlib's own path runs (a norm that overflows on finite values
+        takes it too: the same result, slower).
+        """
+        grads = list(gradients_dict.values())
+        if (
+            self.config.torch_skip_nan_gradients
+            or self._lr_scheduler_classes is not None
+            or self._grad_scalers is not None
+            or not grads
+            or any(g is None for g in grads)
+            or not bool(torch.isfinite(torch.stack(torch._foreach_norm(grads))).all())
+        ):
+            return super().apply_gradients(gradients_dict)
+        for pid, grad in gradients_dict.items():
+            self._params[pid].grad = grad
+        for module_id, optimizer_names in self._module_optimizers.items():
+            for name in optimizer_names:
+                self.get_optimizer(module_id, name).step()
+
+    @override(SACTorchLearner)
     def get_state(self, *args: Any, **kwargs: Any) -> dict[str, Any]:
         # RLlib 2.60 keeps SAC's temperature out of the learner's state: a restored run would
         # restart alpha from `initial_alpha`. The suite checkpoints it (the old stack did too:

@@ -6,6 +6,11 @@ loss and action distribution (a squashed Gaussian from its catalog) and swaps in
 
     pi:  obs            -> [hidden] x L (activation) -> 2 * action_dim   (mean, log std)
     q:   [obs, action]  -> [hidden] x L (activation) -> 1               (twin and targets alike)
+
+A batch whose every transition is terminated (the office's one-day episodes, always) skips
+the target networks' forward passes: the Bellman target is then r alone, exactly (see
+`_forward_train_continuous`), so the losses, the gradients and the random stream are the same
+bits as with them.
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ from __future__ import annotations
 from typing import Any
 
 import torch
+from ray.rllib.algorithms.sac.sac_learner import QF_TARGET_NEXT
 from ray.rllib.algorithms.sac.torch.default_sac_torch_rl_module import DefaultSACTorchRLModule
 from ray.rllib.core.columns import Columns
 from ray.rllib.core.models.base import ENCODER_OUT
@@ -48,6 +54,9 @@ class SACMLPTorchRLModule(DefaultSACTorchRLModule):
     """SAC with the paper's networks; hidden sizes and activation from `model_config`
     (`fcnet_hiddens`, `fcnet_activation`), so they stay config values."""
 
+    # False: always run the target networks (the test of the skip compares both ways).
+    skip_terminal_targets: bool = True
+
     @override(RLModule)
     def setup(self) -> None:
         self.twin_q = self.model_config["twin_q"]
@@ -68,3 +77,28 @@ class SACMLPTorchRLModule(DefaultSACTorchRLModule):
             if self.twin_q:
                 self.qf_twin_encoder = _Encoder(keys, mlp([q_in, *hidden], act))
                 self.qf_twin = nn.Linear(q_out, 1)
+
+    @override(DefaultSACTorchRLModule)
+    def _forward_train_continuous(self, batch: dict[str, Any]) -> dict[str, Any]:
+        """RLlib's forward pass; without the next states' parts when every transition is terminated.
+
+        RLlib's target is r + gamma * (1 - terminated) * (Q_target(s', a') - alpha log pi(a'|s')).
+        With terminated = 1 the factor (1 - terminated) is +0.0, so the term is +-0.0 for any
+        finite Q_target and log pi, and r + gamma * (+-0.0) == r bit for bit: the target networks,
+        the policy on s' and its sample a' are never needed. They are skipped by handing RLlib's
+        pass zero next states; Q_target(s', a') and log pi(a'|s') become zeros (the term is +0.0,
+        the same r); and the generator then draws the (B, action_dim) normals that sampling a'
+        would have drawn (it is the last random draw of the pass), so every later sample and
+        update is unchanged. (A non-finite Q_target would have made the target NaN instead:
+        training would have diverged already.)
+        """
+        terminated = batch.get(Columns.TERMINATEDS)
+        if not self.skip_terminal_targets or terminated is None or not bool(terminated.all()):
+            return super()._forward_train_continuous(batch)
+        obs = batch[Columns.OBS]
+        out = super()._forward_train_continuous({**batch, Columns.NEXT_OBS: obs[:0]})
+        n = obs.shape[0]
+        torch.empty((n, *self.action_space.shape), dtype=obs.dtype, device=obs.device).normal_()
+        out[QF_TARGET_NEXT] = torch.zeros(n, dtype=obs.dtype, device=obs.device)
+        out["logp_next_resampled"] = torch.zeros(n, dtype=obs.dtype, device=obs.device)
+        return out
