@@ -163,6 +163,27 @@ def bench_learner_cmd(
     typer.echo(f"plain torch SAC   {r.torch_updates_per_s:7.1f} updates/s")
 
 
+@bench_app.command("protocol")
+@user_errors
+def bench_protocol_cmd(
+    real_days: int = typer.Option(1000, min=300, help="Real days of each run (256 of them warm-up)."),
+    rounds: int = typer.Option(2, min=1, help="Runs of each, interleaved."),
+    num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
+    as_json: bool = typer.Option(False, "--json"),
+) -> None:
+    """Real days/s of the Online SAC protocol: the suite (a Tune trial) against plain torch."""
+    from rllib_office.orchestration.bench_protocol import bench_protocol
+
+    r = bench_protocol(real_days, rounds, num_cpus)
+    if as_json:
+        typer.echo(json.dumps(r.as_dict()))
+        return
+    typer.echo(f"{r.real_days} real days per run, {rounds} rounds interleaved, torch threads {r.torch_threads}")
+    typer.echo("suite (Tune trial) " + "  ".join(f"{v:6.1f}" for v in r.suite_days_per_s) + "  real days/s")
+    typer.echo("plain torch        " + "  ".join(f"{v:6.1f}" for v in r.torch_days_per_s) + "  real days/s")
+    typer.echo(f"ratio {r.ratio:.2f}")
+
+
 @bench_app.command("env")
 @user_errors
 def bench_env_cmd(

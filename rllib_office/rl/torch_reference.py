@@ -58,11 +58,14 @@ class TorchSAC:
         """One gradient step of every part on a batch of obs, actions, rewards, new_obs, terminateds."""
         obs, act, rew, nxt, done = b["obs"], b["actions"], b["rewards"], b["new_obs"], b["terminateds"]
         alpha = self.log_alpha.exp().detach()
-        with torch.no_grad():
-            a_next, logp_next = self._sample(nxt)
-            x_next = torch.cat([nxt, a_next], -1)
-            q_next = torch.min(self.q1_target(x_next), self.q2_target(x_next)).squeeze(-1)
-            target = rew + self.gamma * (1.0 - done) * (q_next - alpha * logp_next)
+        if bool(done.all()):  # nothing bootstraps: the target is r alone (the suite skips them too)
+            target = rew
+        else:
+            with torch.no_grad():
+                a_next, logp_next = self._sample(nxt)
+                x_next = torch.cat([nxt, a_next], -1)
+                q_next = torch.min(self.q1_target(x_next), self.q2_target(x_next)).squeeze(-1)
+                target = rew + self.gamma * (1.0 - done) * (q_next - alpha * logp_next)
         x = torch.cat([obs, act], -1)
         for q, opt in ((self.q1, self.opt_q1), (self.q2, self.opt_q2)):
             loss = self.huber(q(x).squeeze(-1), target)

@@ -1,0 +1,136 @@
+"""`rllib-office bench protocol`: real days/s of the Online SAC protocol, suite against plain torch.
+
+One process runs, interleaved (so a busy machine slows both alike):
+- suite: `run_experiment` of `online_sac.yaml` with `online.real_days` set, as `rllib-office
+  train` runs it (a Tune trial); its rate is real days over the trial's `time_total_s` (Tune's
+  start and the summary's baselines are left out: they do not grow with the days);
+- torch: a plain loop of the same protocol: the same office, `days_per_iteration` envs deployed
+  with one policy, the same warm-up, `updates_per_day` updates of `TorchSAC` (the same nets,
+  batch, loss) per real day from a uniform replay buffer, the same evaluations, one day-table
+  row per day. It runs with the torch threads Ray gives a one-CPU worker (the trial's request),
+  so both do their arithmetic alike.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rllib_office.orchestration.experiment import Experiment, load_experiment
+from rllib_office.paths import CONFIG_DIR
+
+
+@dataclass(frozen=True)
+class ProtocolBench:
+    real_days: int
+    suite_days_per_s: list[float]  # one per round
+    torch_days_per_s: list[float]
+    torch_threads: int
+
+    @property
+    def ratio(self) -> float:
+        """Suite over torch, of the rounds' total times (each round ran both)."""
+        suite = sum(self.real_days / r for r in self.suite_days_per_s)
+        torch = sum(self.real_days / r for r in self.torch_days_per_s)
+        return torch / suite
+
+    def as_dict(self) -> dict:
+        return {**asdict(self), "ratio": self.ratio}
+
+
+def torch_protocol(exp: Experiment, seed: int = 0) -> float:
+    """Seconds of a plain-torch run of `exp`'s online protocol (see the module docstring)."""
+    import torch
+
+    from rllib_office.rl.bookkeeping import day_row
+    from rllib_office.rl.torch_reference import TorchSAC
+    from rllib_office.sim.env import OfficeEnv
+
+    o, s = exp.online, exp.sac
+    env_config = {"scenario": exp.scenario, **exp.scenario_overrides}
+    envs = [OfficeEnv(**env_config) for _ in range(o.days_per_iteration)]
+    eval_env = OfficeEnv(**env_config)
+    obs_dim, act_dim = envs[0].observation_space.shape[0], envs[0].action_space.shape[0]
+    torch.manual_seed(seed)
+    sac = TorchSAC(obs_dim, act_dim, list(s.hidden), s.activation, s.actor_lr, s.gamma, s.tau)
+    cap = o.replay_capacity
+    buf = {
+        "obs": np.zeros((cap, obs_dim), np.float32),
+        "actions": np.zeros((cap, act_dim), np.float32),
+        "rewards": np.zeros(cap, np.float32),
+        "new_obs": np.zeros((cap, obs_dim), np.float32),
+        "terminateds": np.zeros(cap, np.float32),
+    }
+    rng = np.random.default_rng(seed)
+    start = time.perf_counter()
+    obs = np.stack([env.reset(seed=seed + i)[0] for i, env in enumerate(envs)]).astype(np.float32)
+    days, credit, rows = 0, 0.0, []
+    while days < o.real_days:
+        with torch.no_grad():
+            actions = sac._sample(torch.as_tensor(obs))[0].numpy()
+        new_obs = np.empty_like(obs)
+        for i, env in enumerate(envs):
+            nxt, reward, terminated, truncated, info = env.step(actions[i])
+            k = (days + i) % cap
+            buf["obs"][k], buf["actions"][k], buf["rewards"][k] = obs[i], actions[i], reward
+            buf["new_obs"][k], buf["terminateds"][k] = nxt, float(terminated)
+            rows.append(day_row(days + i, days // o.days_per_iteration, info, reward))
+            new_obs[i] = env.reset()[0] if terminated or truncated else nxt
+        obs, days = new_obs, days + len(envs)
+        size = min(days, cap)
+        if size >= o.learning_starts_days:
+            credit += o.updates_per_day * len(envs)
+            n = int(np.floor(credit + 1e-9))
+            credit -= n
+            idx = rng.integers(0, size, n * s.batch_size)
+            batch = {key: torch.as_tensor(v[idx]) for key, v in buf.items()}
+            for j in range(n):
+                sac.update({key: v[j * s.batch_size : (j + 1) * s.batch_size] for key, v in batch.items()})
+        if days // o.eval_every_days != (days - len(envs)) // o.eval_every_days:
+            eval_obs, _ = eval_env.reset(seed=seed)
+            for _ in range(o.eval_days):
+                with torch.no_grad():
+                    mean = sac.actor(torch.as_tensor(eval_obs, dtype=torch.float32)[None]).chunk(2, -1)[0]
+                eval_obs, *_ = eval_env.step(torch.tanh(mean)[0].numpy())
+    return time.perf_counter() - start
+
+
+def _torch_threads_of_a_trial() -> int:
+    """torch's threads in a one-CPU Ray worker (Ray sets OMP_NUM_THREADS to its CPUs)."""
+    import ray
+
+    @ray.remote(num_cpus=1)
+    def threads() -> int:
+        import torch
+
+        return torch.get_num_threads()
+
+    return int(ray.get(threads.remote()))
+
+
+def bench_protocol(real_days: int = 1000, rounds: int = 2, num_cpus: int | None = None) -> ProtocolBench:
+    """`rounds` runs of each, interleaved (suite, torch, suite, torch, ...)."""
+    import torch
+
+    from rllib_office.orchestration.runs import run_experiment
+    from rllib_office.ray_setup import init_ray
+
+    exp = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml", {"online": {"real_days": real_days}})
+    init_ray(num_cpus=num_cpus)
+    threads = _torch_threads_of_a_trial()
+    before = torch.get_num_threads()
+    suite, plain = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for r in range(rounds):
+            summary = run_experiment(exp, Path(tmp) / f"run{r}", progress=False)
+            suite.append(real_days / float(summary["wall_time_s"]))
+            torch.set_num_threads(threads)
+            try:
+                plain.append(real_days / torch_protocol(exp, seed=exp.seed))
+            finally:
+                torch.set_num_threads(before)
+    return ProtocolBench(real_days, suite, plain, threads)
