@@ -5,6 +5,10 @@ All in one process, on the same networks (the experiment's `sac` block) and batc
   included (env runner sampling, replay add and sample, learner, weight sync, evaluation);
 - offline: `OfficeSAC.train()` on a dataset (sampling the in-memory offline input included);
 - torch: `TorchSAC.update` on ready-made tensors (the ceiling: nothing but the arithmetic).
+
+The three are interleaved: `rounds` rounds, each timing online, offline and torch for
+`seconds / rounds` apiece, so a machine that others share slows all three alike; each rate is
+its updates over its time summed over the rounds.
 """
 
 from __future__ import annotations
@@ -40,17 +44,26 @@ class LearnerBench:
         return {**asdict(self), "ratio": self.ratio, "offline_ratio": self.offline_ratio}
 
 
-def _timed_updates(algo, seconds: float, count) -> float:
-    """Updates per second of algo.train() over at least `seconds` (after a warm-up)."""
-    for _ in range(3):
-        algo.train()
-    start, n0 = time.perf_counter(), count(algo)
-    while time.perf_counter() - start < seconds:
-        algo.train()
-    return (count(algo) - n0) / (time.perf_counter() - start)
+class _Rate:
+    """Updates and seconds of one of the three, summed over the rounds."""
+
+    def __init__(self, step, count) -> None:
+        self.step, self.count = step, count  # one unit of work; updates done so far
+        self.updates, self.seconds = 0.0, 0.0
+
+    def run(self, seconds: float) -> None:
+        start, n0 = time.perf_counter(), self.count()
+        while time.perf_counter() - start < seconds:
+            self.step()
+        self.seconds += time.perf_counter() - start
+        self.updates += self.count() - n0
+
+    @property
+    def per_s(self) -> float:
+        return self.updates / self.seconds
 
 
-def _torch_updates_per_s(exp: Experiment, obs_dim: int, act_dim: int, seconds: float) -> float:
+def _torch_rate(exp: Experiment, obs_dim: int, act_dim: int) -> _Rate:
     import torch
 
     from rllib_office.rl.torch_reference import TorchSAC
@@ -71,15 +84,17 @@ def _torch_updates_per_s(exp: Experiment, obs_dim: int, act_dim: int, seconds: f
     ]
     for b in batches:
         sac.update(b)
-    start, done = time.perf_counter(), 0
-    while time.perf_counter() - start < seconds:
-        sac.update(batches[done % len(batches)])
-        done += 1
-    return done / (time.perf_counter() - start)
+    done = [0]
+
+    def step() -> None:
+        sac.update(batches[done[0] % len(batches)])
+        done[0] += 1
+
+    return _Rate(step, lambda: done[0])
 
 
-def bench_learner(seconds: float = 20.0, dataset: str | None = None) -> LearnerBench:
-    """Measure the three rates; `dataset` is a dataset folder (default: a fresh smoke dataset)."""
+def bench_learner(seconds: float = 20.0, dataset: str | None = None, rounds: int = 4) -> LearnerBench:
+    """Measure the three rates, interleaved; `dataset` is a dataset folder (default: a fresh smoke one)."""
     import torch
 
     from rllib_office.data.generate import generate_dataset
@@ -89,24 +104,30 @@ def bench_learner(seconds: float = 20.0, dataset: str | None = None) -> LearnerB
     init_ray()
     online = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml")
     online = online.model_copy(update={"online": online.online.model_copy(update={"learning_starts_days": 256})})
-    algo = algorithm_config(online).build_algo()
-    try:
-        while len(algo.local_replay_buffer) < online.online.learning_starts_days:
-            algo.train()
-        per_day = online.online.updates_per_day
-        rllib_online = _timed_updates(algo, seconds, lambda a: len(a.day_log) * per_day)
-    finally:
-        algo.stop()
-
+    per_day = online.online.updates_per_day
+    algos = []
     with tempfile.TemporaryDirectory() as tmp:
-        data = dataset or str(generate_dataset("smoke", Path(tmp) / "smoke", progress=False))
-        pre = load_experiment(CONFIG_DIR / "experiments" / "pretrain_sac.yaml", {"pretrain": {"dataset": data}})
-        algo = algorithm_config(pre).build_algo()
         try:
+            algo = algorithm_config(online).build_algo()
+            algos.append(algo)
+            while len(algo.local_replay_buffer) < online.online.learning_starts_days:
+                algo.train()
+            rates = [_Rate(algo.train, lambda a=algo: len(a.day_log) * per_day)]
+            data = dataset or str(generate_dataset("smoke", Path(tmp) / "smoke", progress=False))
+            pre = load_experiment(CONFIG_DIR / "experiments" / "pretrain_sac.yaml", {"pretrain": {"dataset": data}})
+            off = algorithm_config(pre).build_algo()
+            algos.append(off)
             per_iter = pre.pretrain.updates_per_iteration
-            rllib_offline = _timed_updates(algo, seconds, lambda a: a.iteration * per_iter)
+            rates.append(_Rate(off.train, lambda a=off: a.iteration * per_iter))
+            rates.append(_torch_rate(online, 10, 10))
+            for rate in rates:  # warm-up: the first calls of each
+                for _ in range(3):
+                    rate.step()
+            for _ in range(rounds):
+                for rate in rates:
+                    rate.run(seconds / rounds)
         finally:
-            algo.stop()
-    obs_dim = 10
-    torch_rate = _torch_updates_per_s(online, obs_dim, 10, seconds)
-    return LearnerBench(rllib_online, rllib_offline, torch_rate, online.sac.batch_size, torch.get_num_threads())
+            for algo in algos:
+                algo.stop()
+    online_rate, offline_rate, torch_rate = (r.per_s for r in rates)
+    return LearnerBench(online_rate, offline_rate, torch_rate, online.sac.batch_size, torch.get_num_threads())

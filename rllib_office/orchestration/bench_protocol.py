@@ -42,8 +42,9 @@ class ProtocolBench:
         return {**asdict(self), "ratio": self.ratio}
 
 
-def torch_protocol(exp: Experiment, seed: int = 0) -> float:
-    """Seconds of a plain-torch run of `exp`'s online protocol (see the module docstring)."""
+def torch_protocol(exp: Experiment, seed: int = 0) -> tuple[float, int, int]:
+    """Seconds, real days and updates of a plain-torch run of `exp`'s online protocol (see the
+    module docstring)."""
     import torch
 
     from rllib_office.rl.bookkeeping import day_row
@@ -68,7 +69,7 @@ def torch_protocol(exp: Experiment, seed: int = 0) -> float:
     rng = np.random.default_rng(seed)
     start = time.perf_counter()
     obs = np.stack([env.reset(seed=seed + i)[0] for i, env in enumerate(envs)]).astype(np.float32)
-    days, credit, rows = 0, 0.0, []
+    days, credit, rows, updates = 0, 0.0, [], 0
     while days < o.real_days:
         with torch.no_grad():
             actions = sac._sample(torch.as_tensor(obs))[0].numpy()
@@ -90,13 +91,14 @@ def torch_protocol(exp: Experiment, seed: int = 0) -> float:
             batch = {key: torch.as_tensor(v[idx]) for key, v in buf.items()}
             for j in range(n):
                 sac.update({key: v[j * s.batch_size : (j + 1) * s.batch_size] for key, v in batch.items()})
+            updates += n
         if days // o.eval_every_days != (days - len(envs)) // o.eval_every_days:
             eval_obs, _ = eval_env.reset(seed=seed)
             for _ in range(o.eval_days):
                 with torch.no_grad():
                     mean = sac.actor(torch.as_tensor(eval_obs, dtype=torch.float32)[None]).chunk(2, -1)[0]
                 eval_obs, *_ = eval_env.step(torch.tanh(mean)[0].numpy())
-    return time.perf_counter() - start
+    return time.perf_counter() - start, len(rows), updates
 
 
 def _torch_threads_of_a_trial() -> int:
@@ -130,7 +132,8 @@ def bench_protocol(real_days: int = 1000, rounds: int = 2, num_cpus: int | None 
             suite.append(real_days / float(summary["wall_time_s"]))
             torch.set_num_threads(threads)
             try:
-                plain.append(real_days / torch_protocol(exp, seed=exp.seed))
+                seconds, days, _ = torch_protocol(exp, seed=exp.seed)
+                plain.append(days / seconds)
             finally:
                 torch.set_num_threads(before)
     return ProtocolBench(real_days, suite, plain, threads)
