@@ -182,7 +182,9 @@ def bench_protocol_cmd(
     typer.echo(f"{r.real_days} real days per run, {rounds} rounds interleaved, torch threads {r.torch_threads}")
     typer.echo("suite (Tune trial) " + "  ".join(f"{v:6.1f}" for v in r.suite_days_per_s) + "  real days/s")
     typer.echo("plain torch        " + "  ".join(f"{v:6.1f}" for v in r.torch_days_per_s) + "  real days/s")
-    typer.echo(f"ratio {r.ratio:.2f}")
+    typer.echo("suite, of CPU time " + "  ".join(f"{v:6.1f}" for v in r.suite_days_per_cpu_s) + "  real days/CPU-s")
+    typer.echo("torch, of CPU time " + "  ".join(f"{v:6.1f}" for v in r.torch_days_per_cpu_s) + "  real days/CPU-s")
+    typer.echo(f"ratio {r.ratio:.2f} (wall), {r.cpu_ratio:.2f} (CPU)")
 
 
 @bench_app.command("env")

@@ -9,11 +9,17 @@ One process runs, interleaved (so a busy machine slows both alike):
   batch, loss) per real day from a uniform replay buffer, the same evaluations, one day-table
   row per day. It runs with the torch threads Ray gives a one-CPU worker (the trial's request),
   so both do their arithmetic alike.
+
+Wall time on a machine that others load tells more about them than about the code, so the
+bench also reports CPU time: the trial's process (read from /proc while it runs, Linux only;
+its algorithm's setup is included, which counts against the suite) and the torch loop's thread.
 """
 
 from __future__ import annotations
 
+import os
 import tempfile
+import threading
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -27,19 +33,27 @@ from rllib_office.paths import CONFIG_DIR
 @dataclass(frozen=True)
 class ProtocolBench:
     real_days: int
-    suite_days_per_s: list[float]  # one per round
+    suite_days_per_s: list[float]  # one per round, of wall time
     torch_days_per_s: list[float]
+    suite_days_per_cpu_s: list[float]  # the same, of CPU time (NaN where /proc is not readable)
+    torch_days_per_cpu_s: list[float]
     torch_threads: int
+
+    @staticmethod
+    def _ratio(suite: list[float], torch: list[float]) -> float:
+        """Suite over torch, of the rounds' total times (each round ran both)."""
+        return sum(1 / r for r in torch) / sum(1 / r for r in suite)
 
     @property
     def ratio(self) -> float:
-        """Suite over torch, of the rounds' total times (each round ran both)."""
-        suite = sum(self.real_days / r for r in self.suite_days_per_s)
-        torch = sum(self.real_days / r for r in self.torch_days_per_s)
-        return torch / suite
+        return self._ratio(self.suite_days_per_s, self.torch_days_per_s)
+
+    @property
+    def cpu_ratio(self) -> float:
+        return self._ratio(self.suite_days_per_cpu_s, self.torch_days_per_cpu_s)
 
     def as_dict(self) -> dict:
-        return {**asdict(self), "ratio": self.ratio}
+        return {**asdict(self), "ratio": self.ratio, "cpu_ratio": self.cpu_ratio}
 
 
 def torch_protocol(exp: Experiment, seed: int = 0) -> tuple[float, int, int]:
@@ -101,6 +115,44 @@ def torch_protocol(exp: Experiment, seed: int = 0) -> tuple[float, int, int]:
     return time.perf_counter() - start, len(rows), updates
 
 
+class _TrialCPU(threading.Thread):
+    """Polls the CPU seconds of this process's `ray::OfficeSAC` descendants (the Tune trial)."""
+
+    def __init__(self, every_s: float = 0.25) -> None:
+        super().__init__(daemon=True)
+        self.every_s, self.seen, self.done = every_s, {}, threading.Event()
+        self.tick = os.sysconf("SC_CLK_TCK")
+
+    @staticmethod
+    def _stat(pid: str) -> list[str]:
+        text = Path(f"/proc/{pid}/stat").read_text()
+        return text[text.rindex(")") + 2 :].split()  # fields from the 3rd on (the name may hold spaces)
+
+    def _is_ours(self, pid: str) -> bool:
+        me, hops = os.getpid(), 0
+        while pid not in ("0", "1") and hops < 20:
+            pid, hops = self._stat(pid)[1], hops + 1  # the parent
+            if int(pid) == me:
+                return True
+        return False
+
+    def run(self) -> None:
+        while not self.done.wait(self.every_s):
+            for entry in Path("/proc").iterdir():
+                try:
+                    if entry.name.isdigit() and (entry / "cmdline").read_bytes().startswith(b"ray::OfficeSAC"):
+                        if entry.name in self.seen or self._is_ours(entry.name):
+                            f = self._stat(entry.name)
+                            self.seen[entry.name] = (int(f[11]) + int(f[12])) / self.tick  # utime + stime
+                except (OSError, IndexError, ValueError):
+                    continue
+
+    def seconds(self) -> float:
+        self.done.set()
+        self.join()
+        return sum(self.seen.values()) if self.seen else float("nan")
+
+
 def _torch_threads_of_a_trial() -> int:
     """torch's threads in a one-CPU Ray worker (Ray sets OMP_NUM_THREADS to its CPUs)."""
     import ray
@@ -125,15 +177,21 @@ def bench_protocol(real_days: int = 1000, rounds: int = 2, num_cpus: int | None 
     init_ray(num_cpus=num_cpus)
     threads = _torch_threads_of_a_trial()
     before = torch.get_num_threads()
-    suite, plain = [], []
+    suite, plain, suite_cpu, plain_cpu = [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(rounds):
+            cpu = _TrialCPU()
+            cpu.start()
             summary = run_experiment(exp, Path(tmp) / f"run{r}", progress=False)
             suite.append(real_days / float(summary["wall_time_s"]))
+            suite_cpu.append(real_days / cpu.seconds())
             torch.set_num_threads(threads)
             try:
+                clock = time.thread_time if threads == 1 else time.process_time  # torch's work, on this thread
+                cpu0 = clock()
                 seconds, days, _ = torch_protocol(exp, seed=exp.seed)
+                plain_cpu.append(days / (clock() - cpu0))
                 plain.append(days / seconds)
             finally:
                 torch.set_num_threads(before)
-    return ProtocolBench(real_days, suite, plain, threads)
+    return ProtocolBench(real_days, suite, plain, suite_cpu, plain_cpu, threads)
