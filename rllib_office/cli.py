@@ -170,12 +170,13 @@ def bench_protocol_cmd(
     real_days: int = typer.Option(1000, min=300, help="Real days of each run (256 of them warm-up)."),
     rounds: int = typer.Option(2, min=1, help="Runs of each, interleaved."),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
+    marginal: bool = typer.Option(False, help="Also run both at half the days: rates without fixed costs."),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """Real days/s of the Online SAC protocol: the suite (a Tune trial) against plain torch."""
     from rllib_office.orchestration.bench_protocol import bench_protocol
 
-    r = bench_protocol(real_days, rounds, num_cpus)
+    r = bench_protocol(real_days, rounds, num_cpus, marginal)
     if as_json:
         typer.echo(json.dumps(r.as_dict()))
         return
@@ -185,6 +186,13 @@ def bench_protocol_cmd(
     typer.echo("suite, of CPU time " + "  ".join(f"{v:6.1f}" for v in r.suite_days_per_cpu_s) + "  real days/CPU-s")
     typer.echo("torch, of CPU time " + "  ".join(f"{v:6.1f}" for v in r.torch_days_per_cpu_s) + "  real days/CPU-s")
     typer.echo(f"ratio {r.ratio:.2f} (wall), {r.cpu_ratio:.2f} (CPU)")
+    if r.marginal:
+        m = r.marginal
+        typer.echo(
+            f"marginal ({m['days']:.0f} days more): suite {m['suite_wall_days_per_s']:.1f} days/s, "
+            f"{m['suite_cpu_days_per_s']:.1f} days/CPU-s; torch {m['torch_wall_days_per_s']:.1f} days/s, "
+            f"{m['torch_cpu_days_per_s']:.1f} days/CPU-s; ratio {m['ratio']:.2f} (wall), {m['cpu_ratio']:.2f} (CPU)"
+        )
 
 
 @bench_app.command("env")

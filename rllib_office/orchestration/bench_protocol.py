@@ -11,8 +11,10 @@ One process runs, interleaved (so a busy machine slows both alike):
   so both do their arithmetic alike.
 
 Wall time on a machine that others load tells more about them than about the code, so the
-bench also reports CPU time: the trial's process (read from /proc while it runs, Linux only;
-its algorithm's setup is included, which counts against the suite) and the torch loop's thread.
+bench also reports CPU time: the trial's process (read from /proc while it runs, Linux only)
+and the torch loop's thread. The trial's CPU time includes its fixed costs (importing Ray and
+torch, building the algorithm); `--marginal` runs each protocol also at about half the days,
+and the rates of the difference leave every fixed cost out (the learning phase's speed).
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ class ProtocolBench:
     suite_days_per_cpu_s: list[float]  # the same, of CPU time (NaN where /proc is not readable)
     torch_days_per_cpu_s: list[float]
     torch_threads: int
+    marginal: dict[str, float] | None = None  # days/s of (long - short) runs: wall and CPU, suite and torch
 
     @staticmethod
     def _ratio(suite: list[float], torch: list[float]) -> float:
@@ -54,6 +57,31 @@ class ProtocolBench:
 
     def as_dict(self) -> dict:
         return {**asdict(self), "ratio": self.ratio, "cpu_ratio": self.cpu_ratio}
+
+
+def _suite_run(exp: Experiment, out: Path) -> tuple[float, float]:
+    """Wall (the trial's time_total_s) and CPU seconds of one `train` run of `exp`."""
+    from rllib_office.orchestration.runs import run_experiment
+
+    cpu = _TrialCPU()
+    cpu.start()
+    summary = run_experiment(exp, out, progress=False)
+    return float(summary["wall_time_s"]), cpu.seconds()
+
+
+def _torch_run(exp: Experiment, threads: int) -> tuple[float, float]:
+    """Wall and CPU seconds of the plain-torch loop of `exp`, at `threads` torch threads."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(threads)
+    try:
+        clock = time.thread_time if threads == 1 else time.process_time  # torch's work, on this thread
+        cpu0 = clock()
+        seconds, _, _ = torch_protocol(exp, seed=exp.seed)
+        return seconds, clock() - cpu0
+    finally:
+        torch.set_num_threads(before)
 
 
 def torch_protocol(exp: Experiment, seed: int = 0) -> tuple[float, int, int]:
@@ -166,32 +194,41 @@ def _torch_threads_of_a_trial() -> int:
     return int(ray.get(threads.remote()))
 
 
-def bench_protocol(real_days: int = 1000, rounds: int = 2, num_cpus: int | None = None) -> ProtocolBench:
-    """`rounds` runs of each, interleaved (suite, torch, suite, torch, ...)."""
-    import torch
-
-    from rllib_office.orchestration.runs import run_experiment
+def bench_protocol(
+    real_days: int = 1000, rounds: int = 2, num_cpus: int | None = None, marginal: bool = False
+) -> ProtocolBench:
+    """`rounds` runs of each, interleaved (suite, torch, suite, torch, ...); with `marginal`, each
+    round also runs both at about half the days (see the module docstring)."""
     from rllib_office.ray_setup import init_ray
 
-    exp = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml", {"online": {"real_days": real_days}})
+    def experiment(days: int) -> Experiment:
+        return load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml", {"online": {"real_days": days}})
+
+    exp = experiment(real_days)
+    o = exp.online
+    short = o.learning_starts_days + (real_days - o.learning_starts_days) // 2
+    short = experiment(-(-short // o.days_per_iteration) * o.days_per_iteration)
     init_ray(num_cpus=num_cpus)
     threads = _torch_threads_of_a_trial()
-    before = torch.get_num_threads()
-    suite, plain, suite_cpu, plain_cpu = [], [], [], []
+    runs: dict[str, list[tuple[float, float]]] = {"suite": [], "torch": [], "suite_short": [], "torch_short": []}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(rounds):
-            cpu = _TrialCPU()
-            cpu.start()
-            summary = run_experiment(exp, Path(tmp) / f"run{r}", progress=False)
-            suite.append(real_days / float(summary["wall_time_s"]))
-            suite_cpu.append(real_days / cpu.seconds())
-            torch.set_num_threads(threads)
-            try:
-                clock = time.thread_time if threads == 1 else time.process_time  # torch's work, on this thread
-                cpu0 = clock()
-                seconds, days, _ = torch_protocol(exp, seed=exp.seed)
-                plain_cpu.append(days / (clock() - cpu0))
-                plain.append(days / seconds)
-            finally:
-                torch.set_num_threads(before)
-    return ProtocolBench(real_days, suite, plain, suite_cpu, plain_cpu, threads)
+            runs["suite"].append(_suite_run(exp, Path(tmp) / f"run{r}"))
+            runs["torch"].append(_torch_run(exp, threads))
+            if marginal:
+                runs["suite_short"].append(_suite_run(short, Path(tmp) / f"short{r}"))
+                runs["torch_short"].append(_torch_run(short, threads))
+    extra = None
+    if marginal:
+        days = real_days - short.online.real_days
+        extra = {}
+        for who in ("suite", "torch"):
+            for i, clock in enumerate(("wall", "cpu")):
+                spent = sum(t[i] for t in runs[who]) - sum(t[i] for t in runs[f"{who}_short"])
+                extra[f"{who}_{clock}_days_per_s"] = days * rounds / spent
+        extra["ratio"] = extra["suite_wall_days_per_s"] / extra["torch_wall_days_per_s"]
+        extra["cpu_ratio"] = extra["suite_cpu_days_per_s"] / extra["torch_cpu_days_per_s"]
+        extra["days"] = days
+    rate = {k: [real_days / t for t, _ in v] for k, v in runs.items()}
+    cpu_rate = {k: [real_days / c for _, c in v] for k, v in runs.items()}
+    return ProtocolBench(real_days, rate["suite"], rate["torch"], cpu_rate["suite"], cpu_rate["torch"], threads, extra)
