@@ -167,7 +167,7 @@ def bench_learner_cmd(
 @bench_app.command("protocol")
 @user_errors
 def bench_protocol_cmd(
-    real_days: int = typer.Option(1000, min=300, help="Real days of each run (256 of them warm-up)."),
+    real_days: int = typer.Option(1000, min=300, help="Real days of each run (learning_starts_days of them warm-up)."),
     rounds: int = typer.Option(2, min=1, help="Runs of each, interleaved."),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
     marginal: bool = typer.Option(False, help="Also run both at half the days: rates without fixed costs."),
