@@ -192,12 +192,13 @@ def train(
 def bench_learner_cmd(
     seconds: float = typer.Option(20.0, min=1.0, help="Timed seconds per measurement."),
     dataset: str | None = typer.Option(None, help="Dataset folder for the offline rate (default: a smoke one)."),
+    rounds: int = typer.Option(4, min=1, help="Rounds the seconds are split into, the three interleaved."),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """RLlib SAC updates/s (online and offline) against a plain-torch SAC update, same networks."""
     from rllib_office.orchestration.bench_learner import bench_learner
 
-    r = bench_learner(seconds, dataset)
+    r = bench_learner(seconds, dataset, rounds)
     if as_json:
         typer.echo(json.dumps(r.as_dict()))
         return
@@ -205,6 +206,37 @@ def bench_learner_cmd(
     typer.echo(f"RLlib SAC online  {r.rllib_updates_per_s:7.1f} updates/s  ratio {r.ratio:.2f}")
     typer.echo(f"RLlib SAC offline {r.rllib_offline_updates_per_s:7.1f} updates/s  ratio {r.offline_ratio:.2f}")
     typer.echo(f"plain torch SAC   {r.torch_updates_per_s:7.1f} updates/s")
+
+
+@bench_app.command("protocol")
+@user_errors
+def bench_protocol_cmd(
+    real_days: int = typer.Option(1000, min=300, help="Real days of each run (learning_starts_days of them warm-up)."),
+    rounds: int = typer.Option(2, min=1, help="Runs of each, interleaved."),
+    num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
+    marginal: bool = typer.Option(False, help="Also run both at half the days: rates without fixed costs."),
+    as_json: bool = typer.Option(False, "--json"),
+) -> None:
+    """Real days/s of the Online SAC protocol: the suite (a Tune trial) against plain torch."""
+    from rllib_office.orchestration.bench_protocol import bench_protocol
+
+    r = bench_protocol(real_days, rounds, num_cpus, marginal)
+    if as_json:
+        typer.echo(json.dumps(r.as_dict()))
+        return
+    typer.echo(f"{r.real_days} real days per run, {rounds} rounds interleaved, torch threads {r.torch_threads}")
+    typer.echo("suite (Tune trial) " + "  ".join(f"{v:6.1f}" for v in r.suite_days_per_s) + "  real days/s")
+    typer.echo("plain torch        " + "  ".join(f"{v:6.1f}" for v in r.torch_days_per_s) + "  real days/s")
+    typer.echo("suite, of CPU time " + "  ".join(f"{v:6.1f}" for v in r.suite_days_per_cpu_s) + "  real days/CPU-s")
+    typer.echo("torch, of CPU time " + "  ".join(f"{v:6.1f}" for v in r.torch_days_per_cpu_s) + "  real days/CPU-s")
+    typer.echo(f"ratio {r.ratio:.2f} (wall), {r.cpu_ratio:.2f} (CPU)")
+    if r.marginal:
+        m = r.marginal
+        typer.echo(
+            f"marginal ({m['days']:.0f} days more): suite {m['suite_wall_days_per_s']:.1f} days/s, "
+            f"{m['suite_cpu_days_per_s']:.1f} days/CPU-s; torch {m['torch_wall_days_per_s']:.1f} days/s, "
+            f"{m['torch_cpu_days_per_s']:.1f} days/CPU-s; ratio {m['ratio']:.2f} (wall), {m['cpu_ratio']:.2f} (CPU)"
+        )
 
 
 @bench_app.command("env")
