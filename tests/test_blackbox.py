@@ -35,7 +35,7 @@ SHORT = {
 
 def _days(kind: str, overrides: dict, iterations: int | None = None) -> pd.DataFrame:
     exp = load_experiment(EXPERIMENTS / f"{kind}_smoke.yaml", overrides)
-    c = BlackBoxController(exp)
+    c = BlackBoxController(exp.blackbox_run())
     n = iterations or exp.blackbox.real_days // exp.blackbox.days_per_iteration
     for _ in range(n):
         c.train()
@@ -65,11 +65,11 @@ def test_restored_state_continues_bit_for_bit(kind, tmp_path):
     exp = load_experiment(EXPERIMENTS / f"{kind}_smoke.yaml", SHORT[kind])
     n = exp.blackbox.real_days // exp.blackbox.days_per_iteration
     whole = _days(kind, SHORT[kind])
-    first = BlackBoxController(exp)
+    first = BlackBoxController(exp.blackbox_run())
     for _ in range(n // 2):
         first.train()
     first.save_checkpoint(str(tmp_path))
-    second = BlackBoxController(exp)
+    second = BlackBoxController(exp.blackbox_run())
     second.load_checkpoint(str(tmp_path))
     for _ in range(n - n // 2):
         second.train()
@@ -82,7 +82,7 @@ def test_incumbent_needs_its_rechecks_and_commit_deploys_it():
     explore_every_days=3: a new point at most every third day, the incumbent on the others."""
     over = {"blackbox": {"real_days": 60, "incumbent_min_days": 2, "explore_every_days": 3, "eval_every_days": 10}}
     exp = load_experiment(EXPERIMENTS / "random_search_smoke.yaml", over)
-    c = BlackBoxController(exp)
+    c = BlackBoxController(exp.blackbox_run())
     for _ in range(6):
         c.train()
     pts = [tuple(p) for p in c.day_log.frame()["points"]]

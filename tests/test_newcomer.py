@@ -67,8 +67,10 @@ MISTAKES = [
 def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
     what, args, says, tmp_path, damaged_dataset, monkeypatch
 ):
-    import ray
+    import rllib_office.ray_setup
 
+    started = []  # every command reaches Ray through init_ray (imported where it is called)
+    monkeypatch.setattr(rllib_office.ray_setup, "init_ray", lambda *a, **k: started.append(a) or pytest.fail("Ray"))
     monkeypatch.setenv(DATA_ENV, str(tmp_path / "no_datasets_here"))  # named datasets: none made yet
     monkeypatch.chdir(ROOT)
     out = tmp_path / "out"
@@ -80,7 +82,7 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
     assert len(lines) == 1 and lines[0].startswith("rllib-office: error: "), result.stderr
     assert says in lines[0], lines[0]
     assert not out.exists(), f"{what}: wrote into --out"
-    assert not ray.is_initialized(), f"{what}: Ray started"
+    assert not started, f"{what}: Ray started"  # (another test's Ray may be up in this process)
 
 
 def test_named_datasets_live_in_one_place(tmp_path, monkeypatch):
@@ -158,7 +160,9 @@ def test_the_report_explains_the_gap_between_deployed_and_policy_costs():
     tou, oracle = base["tou"].usd_per_day, base["oracle"].usd_per_day
 
     def trial(group: str, deployed: float, policy: float) -> Trial:
-        days = pd.DataFrame({"day": range(200), "cost_usd": [deployed] * 200, "co2_kg": [2.0] * 200})
+        days = pd.DataFrame(
+            {"day": range(200), "cost_usd": [deployed] * 200, "co2_kg": [2.0] * 200, "energy_kwh": [400.0] * 200}
+        )
         evals = pd.DataFrame({"day": [0, 100, 200], "cost_usd": [policy] * 3})
         summary = {"window_days": 50, "tou_usd_per_day": tou, "oracle_usd_per_day": oracle}
         summary |= {"oracle_usd_per_year": base["oracle"].usd_per_year, "simulated_days": 0, "wall_time_s": 1.0}

@@ -19,8 +19,8 @@ import gymnasium as gym
 import numpy as np
 from ray import tune
 
+from rllib_office.blackbox.options import BlackBoxRun
 from rllib_office.blackbox.search import DaySearch
-from rllib_office.orchestration.experiment import Experiment
 from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
 from rllib_office.rl.sac import (
     COUNTS_FILE,
@@ -51,7 +51,7 @@ def _set_env_state(env: gym.Env, state: dict[str, Any]) -> None:
 class BlackBoxController:
     """Deploys `blackbox.days_per_iteration` days per `train()` call (see the module docstring)."""
 
-    def __init__(self, exp: Experiment) -> None:
+    def __init__(self, exp: BlackBoxRun) -> None:
         self.exp = exp
         env_config = {"scenario": exp.scenario, **exp.scenario_overrides}
         self.env = OfficeEnv(**env_config)  # the target office: every deployed day
@@ -140,10 +140,10 @@ class BlackBoxController:
 
 
 class BlackBoxTrainable(tune.Trainable):
-    """`rllib-office train`'s Tune trial of a black-box experiment (config: {"experiment": ...})."""
+    """`rllib-office train`'s Tune trial of a black-box experiment (config: {"run": BlackBoxRun as a dict})."""
 
     def setup(self, config: dict[str, Any]) -> None:
-        self.controller = BlackBoxController(Experiment.model_validate(config["experiment"]))
+        self.controller = BlackBoxController(BlackBoxRun.model_validate(config["run"]))
 
     def step(self) -> dict[str, Any]:
         return self.controller.train()

@@ -26,7 +26,7 @@ import numpy as np
 import optuna
 from optuna.distributions import FloatDistribution
 
-from rllib_office.orchestration.experiment import Experiment
+from rllib_office.blackbox.options import BlackBoxRun
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.scenario import HOURS, load_scenario
 
@@ -36,7 +36,7 @@ DISTRIBUTIONS = {name: FloatDistribution(-1.0, 1.0) for name in PARAMS}
 ROLES = ("candidate", "recheck", "commit")
 
 
-def make_sampler(exp: Experiment, start: dict[str, float] | None) -> optuna.samplers.BaseSampler:
+def make_sampler(exp: BlackBoxRun, start: dict[str, float] | None) -> optuna.samplers.BaseSampler:
     """The kind's Optuna sampler, seeded with the experiment's seed."""
     s = optuna.samplers
     if exp.kind == "cmaes":
@@ -82,7 +82,7 @@ class Deploy:
 class DaySearch:
     """The optimizer and its incumbent over real days (see the module docstring)."""
 
-    def __init__(self, exp: Experiment) -> None:
+    def __init__(self, exp: BlackBoxRun) -> None:
         optuna.logging.set_verbosity(optuna.logging.WARNING)
         b = exp.blackbox
         self.explore_every = b.explore_every_days

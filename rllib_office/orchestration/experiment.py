@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from rllib_office.blackbox.options import BlackBoxRun, BlackBoxSchedule, CmaEsOptions, GPOptions, TPEOptions
 from rllib_office.config_files import deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.sim.scenario import load_scenario
@@ -120,45 +121,6 @@ class PlanningSchedule(_Frozen):
     decay: float = Field(gt=0, le=1, description="beta: M_{i+1} = beta M_i")
 
 
-class BlackBoxSchedule(_Frozen):
-    """A black-box controller's days: one candidate (or the incumbent) deployed per real day."""
-
-    real_days: int = Field(ge=1, description="stop after this many real (target) days")
-    days_per_iteration: int = Field(ge=1, description="days deployed per Tune iteration (one result, one report)")
-    eval_every_days: int = Field(ge=1, description="the incumbent, evaluated on a private copy of the office")
-    eval_days: int = Field(ge=1)
-    checkpoint_every_iterations: int = Field(ge=1)
-    start_from: Literal["tou", "none"] = Field(description="tou: TOU's points are the first candidate / CMA's mean")
-    explore_every_days: int = Field(
-        ge=1, description="commit: deploy the incumbent on all days but every k-th (1: a new candidate each day)"
-    )
-    incumbent_min_days: int = Field(
-        ge=1, description="days a candidate is billed (its mean cost counts) before it can become the incumbent"
-    )
-
-
-class CmaEsOptions(_Frozen):
-    """optuna.samplers.CmaEsSampler's options."""
-
-    sigma0: float = Field(gt=0, description="initial step size, in action units (the box is [-1, 1])")
-    popsize: int | None = Field(ge=2, description="candidates per generation; null: CMA-ES's 4 + 3 ln(10)")
-
-
-class TPEOptions(_Frozen):
-    """optuna.samplers.TPESampler's options (multivariate TPE)."""
-
-    n_startup_trials: int = Field(ge=0, description="random candidates before TPE's model is used")
-    n_ei_candidates: int = Field(ge=1)
-    multivariate: bool
-
-
-class GPOptions(_Frozen):
-    """optuna.samplers.GPSampler's options."""
-
-    n_startup_trials: int = Field(ge=0, description="random candidates before the GP is fit")
-    deterministic_objective: bool = Field(description="true: the GP fits no noise term (a deterministic office)")
-
-
 class ScoreParams(_Frozen):
     """How a run's tables become scores (docs/method.md, "The scores")."""
 
@@ -209,6 +171,11 @@ class Experiment(_Frozen):
                 f"blackbox.days_per_iteration ({b.days_per_iteration})"
             )
         return self
+
+    def blackbox_run(self) -> BlackBoxRun:
+        """What a black-box controller needs of this experiment (rllib_office.blackbox)."""
+        fields = {"kind", "seed", "scenario", "scenario_overrides", "blackbox", "cmaes", "tpe", "gp"}
+        return BlackBoxRun.model_validate(self.model_dump(include=fields))
 
     def planning_model_config(self) -> PlanningModelConfig:
         """The planning model's validated config, fit on this experiment's office with its seed."""

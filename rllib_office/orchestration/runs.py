@@ -96,7 +96,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     if exp.kind in BLACKBOX_KINDS:  # an Optuna sampler as the controller (rllib_office.blackbox)
         from rllib_office.blackbox.controller import BlackBoxTrainable
 
-        trainable, config = BlackBoxTrainable, {"experiment": exp.model_dump(mode="json")}
+        trainable, config = BlackBoxTrainable, {"run": exp.blackbox_run().model_dump(mode="json")}
     else:
         trainable, config = OfficeSAC, algorithm_config(exp, init_weights=init)
     s = schedule(exp)

@@ -53,7 +53,7 @@ class SweepTrial(tune.Trainable):
         if self.exp.kind in BLACKBOX_KINDS:  # holds the black-box controller as it holds SAC
             from rllib_office.blackbox.controller import BlackBoxController
 
-            self.algo = BlackBoxController(self.exp)
+            self.algo = BlackBoxController(self.exp.blackbox_run())
         else:
             self.algo = algorithm_config(self.exp, init_weights=init).build_algo()
         self.schedule = schedule(self.exp)

@@ -1,0 +1,66 @@
+"""A black-box controller's options, validated once at the edge (the experiment config) and
+handed down as one `BlackBoxRun`: this package never reads the experiment schema itself."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+BlackBoxKind = Literal["cmaes", "tpe", "gp", "random_search"]
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class BlackBoxSchedule(_Frozen):
+    """A black-box controller's days: one candidate (or the incumbent) deployed per real day."""
+
+    real_days: int = Field(ge=1, description="stop after this many real (target) days")
+    days_per_iteration: int = Field(ge=1, description="days deployed per Tune iteration (one result, one report)")
+    eval_every_days: int = Field(ge=1, description="the incumbent, evaluated on a private copy of the office")
+    eval_days: int = Field(ge=1)
+    checkpoint_every_iterations: int = Field(ge=1)
+    start_from: Literal["tou", "none"] = Field(description="tou: TOU's points are the first candidate / CMA's mean")
+    explore_every_days: int = Field(
+        ge=1, description="commit: deploy the incumbent on all days but every k-th (1: a new candidate each day)"
+    )
+    incumbent_min_days: int = Field(
+        ge=1, description="days a candidate is billed (its mean cost counts) before it can become the incumbent"
+    )
+
+
+class CmaEsOptions(_Frozen):
+    """optuna.samplers.CmaEsSampler's options."""
+
+    sigma0: float = Field(gt=0, description="initial step size, in action units (the box is [-1, 1])")
+    popsize: int | None = Field(ge=2, description="candidates per generation; null: CMA-ES's 4 + 3 ln(10)")
+
+
+class TPEOptions(_Frozen):
+    """optuna.samplers.TPESampler's options (multivariate TPE)."""
+
+    n_startup_trials: int = Field(ge=0, description="random candidates before TPE's model is used")
+    n_ei_candidates: int = Field(ge=1)
+    multivariate: bool
+
+
+class GPOptions(_Frozen):
+    """optuna.samplers.GPSampler's options."""
+
+    n_startup_trials: int = Field(ge=0, description="random candidates before the GP is fit")
+    deterministic_objective: bool = Field(description="true: the GP fits no noise term (a deterministic office)")
+
+
+class BlackBoxRun(_Frozen):
+    """What a black-box run needs: its sampler, seed, office and schedule."""
+
+    kind: BlackBoxKind
+    seed: int = Field(ge=0)
+    scenario: str
+    scenario_overrides: dict[str, Any] = Field(default_factory=dict)
+    blackbox: BlackBoxSchedule
+    cmaes: CmaEsOptions | None = None
+    tpe: TPEOptions | None = None
+    gp: GPOptions | None = None
