@@ -24,6 +24,7 @@ import numpy as np
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.experiment import Experiment
 from rllib_office.orchestration.sweep_config import ResolvedSweep
+from rllib_office.orchestration.tune_files import RESULT_FILE, read_results
 from rllib_office.planning.schedule import BlendSchedule
 
 
@@ -31,8 +32,7 @@ def _trials(fraction_dir: Path) -> list[tuple[str, list[dict]]]:
     """(experiment name, result rows) of every trial that reported, finished or not (Tune's files)."""
     out = []
     for params in sorted(fraction_dir.glob("*/params.json")):
-        results = params.parent / "result.json"
-        rows = [json.loads(line) for line in results.read_text().splitlines()] if results.exists() else []
+        rows = read_results(params.parent / RESULT_FILE)  # a running trial's last line may be half written
         if len(rows) >= 4:
             out.append((json.loads(params.read_text())["experiment"], rows))
     return out

@@ -83,6 +83,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
 
     from rllib_office.orchestration.algo_config import algorithm_config
     from rllib_office.orchestration.ray_setup import init_ray
+    from rllib_office.orchestration.tune_files import repair_torn_lines
     from rllib_office.rl.sac import OfficeSAC
 
     out = out.resolve()
@@ -111,6 +112,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     start = time.time()
     path = storage / exp.name
     if tune.Tuner.can_restore(path):
+        repair_torn_lines(path)  # a SIGKILL can tear the last result line; Tune would append to it
         tuner = tune.Tuner.restore(str(path), trainable=OfficeSAC, resume_errored=True, param_space=config)
     else:
         tuner = tune.Tuner(OfficeSAC, param_space=config, run_config=run_config)

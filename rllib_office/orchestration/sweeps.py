@@ -25,6 +25,7 @@ from rllib_office.orchestration.sweep_config import PRETRAIN_CHECKPOINT, SEED, R
 
 SWEEP_FILE, TRIALS_FILE = "sweep.json", "trials.json"
 TRIAL_FILE = "trial.json"  # in each trial folder: its label, group and parameters
+PRETRAINED_ON = "pretrained on"  # in a group label: the simulated days of its pretraining checkpoint
 
 
 class SweepIncomplete(RuntimeError):
@@ -48,9 +49,24 @@ def _pretrain_checkpoints(resolved: ResolvedSweep, out: Path, num_cpus: int | No
     else:
         if p.checkpoints > len(every):
             raise ConfigError(f"pretrain.checkpoints: {p.checkpoints} asked, {run} has {len(every)}")
-        n = p.checkpoints  # evenly spaced, the last included
-        chosen = [every[round((i + 1) * len(every) / n) - 1] for i in range(n)]
+        chosen = evenly_spaced(every, p.checkpoints)
     return {c.name: str(c) for c in chosen}, final.name
+
+
+def evenly_spaced(checkpoints: list[Path], n: int) -> list[Path]:
+    """n of a run's checkpoints (oldest first), evenly spaced, the last one included: the
+    ablation's pretraining stages (4 of 8 are the 2nd, 4th, 6th and 8th)."""
+    return [checkpoints[round((i + 1) * len(checkpoints) / n) - 1] for i in range(n)]
+
+
+def group_label(label: str, varied: dict[str, Any], pretrained_on: int | None = None) -> str:
+    """A trial's group in tables and plots: its label, then `field=value` per varied parameter
+    (values keep any `=` of their own), then the simulated days of its pretraining checkpoint."""
+    items = dict(varied)
+    if pretrained_on is not None:
+        items[PRETRAINED_ON] = f"{pretrained_on:,} days"
+    parts = [f"{k} {v}" if k == PRETRAINED_ON else f"{k}={v}" for k, v in sorted(items.items())]
+    return ", ".join([label, *parts])
 
 
 def param_space(resolved: ResolvedSweep, checkpoint_names: list[str]) -> dict[str, Any]:
@@ -96,6 +112,7 @@ def run_sweep(
     from rllib_office.orchestration.ray_setup import init_ray
     from rllib_office.orchestration.runs import progress_callback
     from rllib_office.orchestration.sweep_trial import SweepConstants, SweepTrial
+    from rllib_office.orchestration.tune_files import repair_torn_lines
     from rllib_office.rl.sac import REAL_DAYS
 
     out = out.resolve()
@@ -116,6 +133,7 @@ def run_sweep(
     trainable = tune.with_resources(tune.with_parameters(SweepTrial, constants=plain), _trial_resources(plain))
     callbacks = [progress_callback(resolved.real_days, "day", REAL_DAYS)] if progress else []
     if tune.Tuner.can_restore(out):
+        repair_torn_lines(out)  # a SIGKILL can tear a trial's last result line; Tune would append to it
         tuner = tune.Tuner.restore(str(out), trainable=trainable, resume_errored=True)
     else:
         run_config = tune.RunConfig(
@@ -148,10 +166,11 @@ def write_trials(constants: Any, grid: Any, out: Path) -> list[dict[str, Any]]:
         exp = constants.trial_experiment(params)
         label = constants.resolved.labels[params["experiment"]]
         varied = {k: v for k, v in params.items() if k not in ("experiment", SEED)}
+        pretrained_on = None
         if PRETRAIN_CHECKPOINT in varied:  # named by what it learned from: its simulated days
             ckpt = Path(constants.checkpoints[varied.pop(PRETRAIN_CHECKPOINT)])
-            varied["pretrained on"] = f"{json.loads((ckpt / COUNTS_FILE).read_text())[SIMULATED_DAYS]:,} days"
-        group = label + "".join(f", {k}={v}".replace("on=", "on ") for k, v in sorted(varied.items()))
+            pretrained_on = json.loads((ckpt / COUNTS_FILE).read_text())[SIMULATED_DAYS]
+        group = group_label(label, varied, pretrained_on)
         row = {
             "trial": trial_dir.name,
             "experiment": params["experiment"],
