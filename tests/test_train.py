@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+import own_session
 import pandas as pd
 import pytest
 import torch
@@ -18,6 +18,7 @@ import torch
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.experiment import load_experiment
 from rllib_office.orchestration.runs import run_experiment
+from rllib_office.orchestration.tune_files import read_results
 from rllib_office.rl.bookkeeping import DAY_COLUMNS
 from rllib_office.sim.env import OfficeEnv
 
@@ -148,19 +149,25 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
         "online.checkpoint_every_iterations=4",
     ]
     env = {**os.environ, "RAY_ADDRESS": ""}
-    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env)
-    deadline = time.time() + 240
-    while len(_checkpoints(run)) < 2 and time.time() < deadline and first.poll() is None:
-        time.sleep(0.5)
-    assert first.poll() is None, "the run ended before it could be killed"
-    os.killpg(first.pid, signal.SIGKILL)
-    first.wait()
+    first = own_session.start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 240
+        while len(_checkpoints(run)) < 2 and time.time() < deadline and first.poll() is None:
+            time.sleep(0.5)
+        assert first.poll() is None, "the run ended before it could be killed"
+    finally:
+        own_session.kill(first)  # its session only: never pytest's own process group
     assert not (run / "summary.json").exists()
-    second = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+    second = own_session.run(cmd, env, timeout=600)
     assert second.returncode == 0, second.stderr[-2000:]
     days = pd.read_parquet(run / "days.parquet")
     assert days["day"].tolist() == list(range(400))
     assert json.loads((run / "summary.json").read_text())["real_days"] == 400
+    # A restart from day 0 would give the same table: Tune must say the second session restored.
+    (results,) = run.glob("tune/*/*/result.json")
+    rows = read_results(results)
+    assert any(r["iterations_since_restore"] < r["training_iteration"] for r in rows), "not restored"
+    assert rows[-1]["real_days"] == 400
 
 
 @pytest.mark.parametrize(

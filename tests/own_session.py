@@ -1,0 +1,38 @@
+"""Training subprocesses of the kill-and-resume tests, each in a session of its own.
+
+A run starts Ray (raylet, GCS, workers), and Ray signals process groups when it cleans up. A
+child left in pytest's own process group shares it with pytest, so a group-wide SIGTERM sent for
+the child's sake reaches pytest too, which Ray's driver handler turns into `SystemExit: 15`.
+Each child here leads its own session, and only that group is ever signalled.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+
+
+def start(cmd: list[str], env: dict[str, str], **kwargs) -> subprocess.Popen:
+    """The command as the leader of a new session (its pgid is its pid)."""
+    return subprocess.Popen(cmd, start_new_session=True, env=env, **kwargs)
+
+
+def kill(proc: subprocess.Popen, sig: int = signal.SIGKILL) -> None:
+    """Signal the child's group (the child and the Ray processes it started) and reap the child."""
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
+def run(cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.CompletedProcess:
+    """subprocess.run in a session of its own; on timeout its whole group is killed, then raised."""
+    proc = start(cmd, env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        kill(proc)
+        raise
+    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)

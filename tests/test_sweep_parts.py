@@ -1,0 +1,88 @@
+"""Sweep parts: group labels, the ablation's checkpoint picking, sampled dimensions and num_samples."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from rllib_office.orchestration.sweep_config import Domain, load_sweep
+from rllib_office.orchestration.sweeps import evenly_spaced, group_label
+
+
+def test_group_labels_keep_the_values_as_they_are():
+    assert group_label("Online SAC", {"sac.activation": "tanh"}) == "Online SAC, sac.activation=tanh"
+    assert group_label("X", {"online.days_per_iteration": 25, "sac.tau": 0.01}) == (
+        "X, online.days_per_iteration=25, sac.tau=0.01"
+    )
+    # The pretraining checkpoint reads as words, sorted among the fields as it always was.
+    assert group_label("Offline-Online SAC", {"sac.activation": "elu", "online.real_days": 400}, 1234567) == (
+        "Offline-Online SAC, online.real_days=400, pretrained on 1,234,567 days, sac.activation=elu"
+    )
+    assert group_label("Y", {}) == "Y"
+
+
+@pytest.mark.parametrize(
+    "n, want",
+    [
+        (1, [7]),  # the final checkpoint alone
+        (2, [3, 7]),
+        (4, [1, 3, 5, 7]),  # 4 of 8: the 2nd, 4th, 6th and 8th
+        (3, [2, 4, 7]),  # round(8/3) = 3rd, round(16/3) = 5th, 8th
+        (8, [0, 1, 2, 3, 4, 5, 6, 7]),
+    ],
+)
+def test_the_ablation_picks_evenly_spaced_checkpoints_ending_with_the_last(n, want):
+    checkpoints = [Path(f"checkpoint_{i:06d}") for i in range(8)]
+    assert evenly_spaced(checkpoints, n) == [checkpoints[i] for i in want]
+
+
+def test_sampled_domains_draw_inside_their_bounds_with_their_law():
+    rng_draws = 4000
+    lo, hi = 1e-5, 1e-1
+    log = np.array(Domain(loguniform=(lo, hi)).tune_domain().sample(size=rng_draws))
+    assert log.min() >= lo and log.max() <= hi
+    # Log-uniform: a quarter of the draws in each decade; a uniform law would put 90% in the top one.
+    per_decade = np.histogram(np.log10(log), bins=[-5, -4, -3, -2, -1])[0] / rng_draws
+    np.testing.assert_allclose(per_decade, 0.25, atol=0.04)
+    uni = np.array(Domain(uniform=(2.0, 3.0)).tune_domain().sample(size=rng_draws))
+    assert uni.min() >= 2.0 and uni.max() <= 3.0 and abs(uni.mean() - 2.5) < 0.03
+    ints = np.array(Domain(randint=(3, 6)).tune_domain().sample(size=rng_draws))
+    assert set(ints.tolist()) == {3, 4, 5}  # the high bound excluded, as Tune's randint
+    assert set(Domain(choice=["tanh", "relu"]).tune_domain().sample(size=200)) == {"tanh", "relu"}
+
+
+def _sample_sweep(tmp_path: Path, num_samples: int) -> Path:
+    data = {
+        "name": "sampled",
+        "experiments": ["online_sac_smoke"],
+        "overrides": {"online": {"real_days": 20, "learning_starts_days": 10, "eval_every_days": 10}},
+        "grid": {"seed": [0]},
+        "sample": {"sac.tau": {"uniform": [0.001, 0.02]}},
+        "num_samples": num_samples,
+        "max_concurrent_trials": 1,
+    }
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_num_samples_counts_trials_before_ray(tmp_path):
+    s = load_sweep(_sample_sweep(tmp_path, 3))
+    assert s.trials == 3 and s.real_days == 3 * 20
+
+
+def test_a_sampled_sweep_runs_num_samples_trials_each_with_its_own_draw(ray_session, tmp_path):
+    from rllib_office.orchestration.sweeps import run_sweep
+
+    out = tmp_path / "exp"
+    trials = run_sweep(load_sweep(_sample_sweep(tmp_path, 3)), out, progress=False)
+    assert len(trials) == 3 and {t["status"] for t in trials} == {"finished"}
+    taus = [t["params"]["sac.tau"] for t in trials]
+    assert len(set(taus)) == 3 and all(0.001 <= v <= 0.02 for v in taus)
+    for t in trials:  # the trial ran the drawn value, and its group says which
+        exp = json.loads((out / t["trial"] / "experiment.json").read_text())
+        assert exp["sac"]["tau"] == t["params"]["sac.tau"] and f"sac.tau={exp['sac']['tau']}" in t["group"]
