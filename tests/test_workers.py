@@ -54,4 +54,5 @@ def test_heterogeneity_changes_the_office_and_its_draw_is_the_scenarios():
     points = np.random.default_rng(1).uniform(0, 10, (2, 10))
     assert not np.allclose(Office(hetero).evaluate(points).cost_usd, Office(base).evaluate(points).cost_usd)
     np.testing.assert_array_equal(make_workers(hetero).baseline, w.baseline)  # people_seed fixes the draw
-    assert not np.allclose(make_workers(load_scenario("officelearn-2021", people=PEOPLE, heterogeneity_sd=0.3, people_seed=1)).baseline, w.baseline)
+    other = load_scenario("officelearn-2021", people=PEOPLE, heterogeneity_sd=0.3, people_seed=1)
+    assert not np.allclose(make_workers(other).baseline, w.baseline)
