@@ -186,10 +186,19 @@ def test_submit_carries_the_repository_without_venv_results_or_data():
     assert auth_env(None, {"RAY_AUTH_MODE": "disabled", "RAY_AUTH_TOKEN": "x"})["RAY_AUTH_MODE"] == "disabled"
 
 
-@pytest.mark.skipif(shutil.which("docker-compose") is None, reason="docker-compose is not installed")
+def compose_command() -> list[str] | None:
+    """Docker Compose as installed: the v2 plugin (`docker compose`) or the v1 `docker-compose`."""
+    if shutil.which("docker"):
+        probe = subprocess.run(["docker", "compose", "version"], capture_output=True, text=True, timeout=60)
+        if probe.returncode == 0:
+            return ["docker", "compose"]
+    return ["docker-compose"] if shutil.which("docker-compose") else None
+
+
+@pytest.mark.skipif(compose_command() is None, reason="neither `docker compose` nor docker-compose is installed")
 def test_docker_compose_file_is_valid_with_head_workers_and_submitter():
     r = subprocess.run(
-        ["docker-compose", "-f", str(ROOT / "docker" / "docker-compose.yml"), "config"],
+        [*compose_command(), "-f", str(ROOT / "docker" / "docker-compose.yml"), "config"],
         env={**os.environ, "RAY_AUTH_TOKEN": "0" * 64}, capture_output=True, text=True, timeout=60,
     )  # fmt: skip
     assert r.returncode == 0, r.stderr

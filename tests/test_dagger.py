@@ -10,19 +10,20 @@ from __future__ import annotations
 import json
 import math
 import os
-import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+import own_session
 import pandas as pd
 import pytest
 
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.experiment import Experiment, load_experiment
 from rllib_office.orchestration.runs import run_experiment
+from rllib_office.orchestration.tune_files import read_results
 from rllib_office.planning.model import load_planning_model
 from rllib_office.rl.sac import PLANNING_DIR
 from rllib_office.sim.baselines import tou_points
@@ -34,7 +35,7 @@ EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiment
 def _results(run: Path) -> list[dict]:
     """Tune's results, one per training iteration (both sessions of a resumed run, in order)."""
     (path,) = run.glob("tune/*/*/result.json")
-    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    return read_results(path)  # a line torn by a SIGKILL is left out (rllib_office.orchestration.tune_files)
 
 
 def _planning_after(exp: Experiment, blending_iterations: int) -> int:
@@ -121,15 +122,16 @@ def test_resume_after_kill_continues_the_schedule(tmp_path):
            "--out", str(run), "--num-cpus", "2", "--set", "online.checkpoint_every_iterations=1",
            "--set", "online.real_days=250"]  # fmt: skip
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
-    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env)
-    deadline = time.time() + 240
-    while not _checkpoint_known_to_tune(run) and time.time() < deadline and first.poll() is None:
-        time.sleep(0.5)
-    assert first.poll() is None, "the run ended before it could be killed"
-    os.killpg(first.pid, signal.SIGKILL)
-    first.wait()
+    first = own_session.start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 240
+        while not _checkpoint_known_to_tune(run) and time.time() < deadline and first.poll() is None:
+            time.sleep(0.5)
+        assert first.poll() is None, "the run ended before it could be killed"
+    finally:
+        own_session.kill(first)  # its session only: never pytest's own process group
     assert not (run / "summary.json").exists()
-    second = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+    second = own_session.run(cmd, env, timeout=600)
     assert second.returncode == 0, second.stderr[-2000:]
     exp = load_experiment(EXPERIMENTS / "dagger_sac_smoke.yaml", {"online": {"real_days": 250}})
     results = _results(run)

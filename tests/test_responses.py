@@ -27,6 +27,7 @@ def test_floor_and_ceiling_of_the_baseline():
     assert w.ceiling[0] == pytest.approx(152.1085)
 
 
+@settings(deadline=None)  # no wall-clock deadline: the first example may pay numba's compile
 @given(level=st.floats(0.0, 10.0))
 def test_flat_signal_leaves_paper_curtail_shift_workers_at_baseline(level):
     np.testing.assert_allclose(demand("curtail_shift", np.full(10, level))[0], B)

@@ -4,19 +4,20 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+import own_session
 import pandas as pd
 import pytest
 import yaml
 
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.sweep_config import load_sweep
+from rllib_office.orchestration.tune_files import read_results
 
 ROOT = Path(__file__).resolve().parents[1]
 SHORT = {"online": {"real_days": 100, "learning_starts_days": 50, "eval_every_days": 50}}
@@ -140,8 +141,7 @@ def test_report_of_the_smoke_sweep_equals_the_runs_tables(smoke_sweep):
 
 
 def _rows(trial_dir: Path) -> list[dict]:
-    path = trial_dir / "result.json"
-    return [json.loads(line) for line in path.read_text().splitlines()] if path.exists() else []
+    return read_results(trial_dir / "result.json")  # a killed trial's last line may be torn
 
 
 def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_path):
@@ -150,7 +150,7 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
     out = tmp_path / "exp"
     cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(sweep), "--out", str(out), "--num-cpus", "2"]
     env = {**os.environ, "RAY_ADDRESS": ""}
-    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env)
+    first = own_session.start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
     def state() -> tuple[bool, bool]:
         trials = sorted(p for p in out.glob("SweepTrial_*") if p.is_dir())
@@ -158,17 +158,18 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
         started = [bool(list(t.glob("checkpoint_*"))) and not d for t, d in zip(trials, done, strict=True)]
         return any(done), any(started)
 
-    deadline = time.time() + 300
-    while not all(state()) and time.time() < deadline and first.poll() is None:
-        time.sleep(0.5)
-    assert first.poll() is None and all(state()), "the sweep ended (or stalled) before it could be killed"
-    os.killpg(first.pid, signal.SIGKILL)
-    first.wait()
+    try:
+        deadline = time.time() + 300
+        while not all(state()) and time.time() < deadline and first.poll() is None:
+            time.sleep(0.5)
+        assert first.poll() is None and all(state()), "the sweep ended (or stalled) before it could be killed"
+    finally:
+        own_session.kill(first)  # its session only: never pytest's own process group
     finished_before = {t.name: len(_rows(t)) for t in out.glob("SweepTrial_*") if any(r["done"] for r in _rows(t))}
 
-    again = subprocess.run(cmd, capture_output=True, text=True, timeout=60, env=env)
+    again = own_session.run(cmd, env, timeout=60)
     assert again.returncode == 2 and "--resume" in again.stderr  # never silently overwritten
-    second = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=400, env=env)
+    second = own_session.run([*cmd, "--resume"], env, timeout=400)
     assert second.returncode == 0, second.stderr[-3000:]
 
     trials = json.loads((out / "trials.json").read_text())
@@ -180,4 +181,6 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
         assert pd.read_parquet(d / "days.parquet")["day"].tolist() == list(range(days))
         if t["trial"] in finished_before:
             assert len(rows) == finished_before[t["trial"]]  # a finished trial is not run again
+        else:  # Tune says the interrupted one was restored from its checkpoint (not rerun from day 0)
+            assert any(r["iterations_since_restore"] < r["training_iteration"] for r in rows), t["trial"]
     assert len(finished_before) == 1

@@ -57,7 +57,7 @@ class OfficeSACTorchLearner(SACTorchLearner):
         # restart alpha from `initial_alpha`. The suite checkpoints it (the old stack did too:
         # log_alpha was a model parameter there).
         state = super().get_state(*args, **kwargs)
-        _unused = {mid: float(v.detach().cpu().item()) for mid, v in self.curr_log_alpha.items()}
+        state[LOG_ALPHA] = {mid: float(v.detach().cpu().item()) for mid, v in self.curr_log_alpha.items()}
         return state
 
     @override(SACTorchLearner)
