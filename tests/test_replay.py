@@ -62,7 +62,9 @@ def test_sampling_is_uniform_over_the_stored_rows():
 
 def test_state_round_trip_gives_the_same_rows_ring_position_and_draws():
     buf = TransitionReplayBuffer(capacity=10, seed=5)
-    buf.add(_rows(0, 13))  # wrapped: the write position is mid-ring
+    buf.add(_rows(0, 6))
+    buf.add(_rows(6, 7))  # wrapped: rows 3..12 stored, the next write goes to slot 3 (mid-ring)
+    assert buf.get_state()["next"] == 3
     buf.sample(7)  # the rng has moved on
     state = buf.get_state()
     copy = TransitionReplayBuffer(capacity=10, seed=99)

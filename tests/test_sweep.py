@@ -183,4 +183,5 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
             assert len(rows) == finished_before[t["trial"]]  # a finished trial is not run again
         else:  # Tune says the interrupted one was restored from its checkpoint (not rerun from day 0)
             assert any(r["iterations_since_restore"] < r["training_iteration"] for r in rows), t["trial"]
+        assert all(r["real_days"] == 10 * r["training_iteration"] for r in rows)  # the algorithm's state too
     assert len(finished_before) == 1

@@ -167,7 +167,8 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
     (results,) = run.glob("tune/*/*/result.json")
     rows = read_results(results)
     assert any(r["iterations_since_restore"] < r["training_iteration"] for r in rows), "not restored"
-    assert rows[-1]["real_days"] == 400
+    # ... and the algorithm's own state came back with Tune's counters: 10 real days per iteration.
+    assert all(r["real_days"] == 10 * r["training_iteration"] for r in rows) and rows[-1]["real_days"] == 400
 
 
 @pytest.mark.parametrize(
