@@ -9,10 +9,10 @@ random actions; the suite's SAC (its RLModule, learner and loss) takes 200 minib
 in one `learner_group.update` call, as a training iteration does, and the deterministic policy
 is evaluated on the office before and after.
 
-Measured before setting the bar (seeds 0-9, this config): day-0 cost $88.2-95.1, after 100
-updates $48.9-58.6, after 200 updates $48.2-48.9. The bar, below $60 and at least $25 under
-day 0, leaves a wide margin on both sides: a learner whose gradients are computed but never
-applied keeps its day-0 policy.
+Measured before setting the bar (seeds 0-9, this config; `scripts/learning_bar.py` prints
+it): day-0 cost $88.2-95.1, after 100 updates $48.9-58.6, after 200 updates $48.2-48.9.
+The bar, below $60 and at least $25 under day 0, leaves a wide margin on both sides: a
+learner whose gradients are computed but never applied keeps its day-0 policy.
 """
 
 from __future__ import annotations
@@ -33,8 +33,9 @@ TINY_OFFICE = {"response": "linear", "reward": "log_cost", "people": 1}
 UPDATES, BATCH, DATA_DAYS = 200, 64, 1000
 
 
-@pytest.mark.parametrize("seed", [0])
-def test_sac_policy_cost_falls_far_below_its_day_0_cost(ray_session, seed):
+def learning_curve(seed: int, at: tuple[int, ...] = (UPDATES,)) -> tuple[float, list[float]]:
+    """The deterministic policy's $/day before training and after each count of updates in `at`
+    (one `learner_group.update` call per step between counts). Ray must be initialized."""
     lr = 3e-3  # faster than the protocol's 3e-4: a few hundred updates must suffice
     exp = load_experiment(
         EXPERIMENTS / "online_sac_smoke.yaml",
@@ -46,8 +47,6 @@ def test_sac_policy_cost_falls_far_below_its_day_0_cost(ray_session, seed):
         },
     )  # fmt: skip
     env = OfficeEnv(exp.scenario, **exp.scenario_overrides)
-    best = env.office.evaluate(np.full(10, env.scenario.points_max)).cost_usd[0]
-    assert best == pytest.approx(48.179, abs=1e-3)
     obs, _ = env.reset(seed=seed)
     actions = np.random.default_rng(seed).uniform(-1, 1, (DATA_DAYS, 10)).astype(np.float32)
     days = env.office.evaluate(env.office.points_from_action(actions))
@@ -63,10 +62,26 @@ def test_sac_policy_cost_falls_far_below_its_day_0_cost(ray_session, seed):
             }
         )
         day_0 = algo.evaluate_policy()["cost_usd"]
-        batch = learner_batch(algo.local_replay_buffer.sample(UPDATES * BATCH))
-        algo.learner_group.update(batch=batch, minibatch_size=BATCH, num_epochs=1, shuffle_batch_per_epoch=False)
-        trained = algo.evaluate_policy()["cost_usd"]
+        costs, done = [], 0
+        for n in at:
+            batch = learner_batch(algo.local_replay_buffer.sample((n - done) * BATCH))
+            algo.learner_group.update(batch=batch, minibatch_size=BATCH, num_epochs=1, shuffle_batch_per_epoch=False)
+            costs.append(algo.evaluate_policy()["cost_usd"])
+            done = n
     finally:
         algo.stop()
+    return day_0, costs
+
+
+def test_the_tiny_offices_best_signal_is_every_point_at_its_maximum():
+    env = OfficeEnv("officelearn-2021", **TINY_OFFICE)
+    best = env.office.evaluate(np.full(10, env.scenario.points_max)).cost_usd[0]
+    assert best == pytest.approx(48.179, abs=1e-3)
+    assert env.office.evaluate(np.full(10, env.scenario.points_max / 2)).cost_usd[0] == pytest.approx(91.054, abs=1e-3)
+
+
+@pytest.mark.parametrize("seed", [0])
+def test_sac_policy_cost_falls_far_below_its_day_0_cost(ray_session, seed):
+    day_0, (trained,) = learning_curve(seed)
     assert day_0 > 80, f"an untrained policy should be near $91/day (got {day_0:.2f})"
     assert trained < 60 and trained < day_0 - 25, f"day 0 ${day_0:.2f}/day, after {UPDATES} updates ${trained:.2f}"
