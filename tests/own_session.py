@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
+from pathlib import Path
 
 
 def start(cmd: list[str], env: dict[str, str], **kwargs) -> subprocess.Popen:
@@ -36,3 +37,16 @@ def run(cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.Compl
         kill(proc)
         raise
     return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+
+
+def checkpoint_known_to_tune(experiment: Path, checkpoints: int = 2) -> bool:
+    """Tune saved its experiment state (throttled; TUNE_GLOBAL_CHECKPOINT_S) after the trial's
+    `checkpoints`-th checkpoint was written, so an earlier one is registered there: a restore then
+    starts from a checkpoint. Killed before that, the resumed run rightly starts from day 0."""
+    found = sorted(experiment.glob("*/checkpoint_*"))
+    states = list(experiment.glob("experiment_state-*.json"))
+    return (
+        len(found) >= checkpoints
+        and bool(states)
+        and max(s.stat().st_mtime for s in states) > found[-1].stat().st_mtime
+    )

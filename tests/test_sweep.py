@@ -149,7 +149,7 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
     sweep = _sweep_file(tmp_path, overrides={"online": {"real_days": days, "checkpoint_every_iterations": 3}})
     out = tmp_path / "exp"
     cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(sweep), "--out", str(out), "--num-cpus", "2"]
-    env = {**os.environ, "RAY_ADDRESS": ""}
+    env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
     first = own_session.start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
     def state() -> tuple[bool, bool]:

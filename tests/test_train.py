@@ -127,8 +127,8 @@ def test_pretrained_weights_really_arrive(pretrained):
         algo.stop()
 
 
-def _checkpoints(run: Path) -> list[Path]:
-    return sorted(run.glob("tune/*/*/checkpoint_*"))
+def _known_to_tune(run: Path) -> bool:
+    return any(own_session.checkpoint_known_to_tune(e) for e in run.glob("tune/*") if e.is_dir())
 
 
 def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
@@ -148,11 +148,11 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
         "--set",
         "online.checkpoint_every_iterations=4",
     ]
-    env = {**os.environ, "RAY_ADDRESS": ""}
+    env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
     first = own_session.start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         deadline = time.time() + 240
-        while len(_checkpoints(run)) < 2 and time.time() < deadline and first.poll() is None:
+        while not _known_to_tune(run) and time.time() < deadline and first.poll() is None:
             time.sleep(0.5)
         assert first.poll() is None, "the run ended before it could be killed"
     finally:
