@@ -1,9 +1,10 @@
 """Training subprocesses of the kill-and-resume tests, each in a session of its own.
 
-A run starts Ray (raylet, GCS, workers), and Ray signals process groups when it cleans up. A
-child left in pytest's own process group shares it with pytest, so a group-wide SIGTERM sent for
-the child's sake reaches pytest too, which Ray's driver handler turns into `SystemExit: 15`.
-Each child here leads its own session, and only that group is ever signalled.
+A run starts Ray (raylet, GCS, workers), and Ray's raylet signals process groups when it cleans
+workers up. A child left in pytest's own process group shares it with pytest, so a group-wide
+SIGTERM sent for the child's sake would reach pytest too, which Ray's driver handler (installed by
+the session fixture's ray.init) turns into `SystemExit: 15`. Each child here leads its own
+session, and only that group is ever signalled.
 """
 
 from __future__ import annotations
