@@ -82,6 +82,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     from ray import tune
 
     from rllib_office.orchestration.algo_config import algorithm_config
+    from rllib_office.orchestration.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
     from rllib_office.rl.sac import OfficeSAC
 
@@ -118,6 +119,7 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     start = time.time()
     path = storage / exp.name
     if tune.Tuner.can_restore(path):
+        repair_torn_lines(path)  # a SIGKILL can tear the last result line; Tune would append to it
         tuner = tune.Tuner.restore(str(path), trainable=trainable, resume_errored=True, param_space=config)
     else:
         tuner = tune.Tuner(trainable, param_space=config, run_config=run_config)
