@@ -41,7 +41,9 @@ SUMMARY = {
 
 
 def _trial(cost: np.ndarray, group: str = "g") -> Trial:
-    days = pd.DataFrame({"day": np.arange(len(cost)), "cost_usd": cost, "co2_kg": CO2})
+    days = pd.DataFrame(
+        {"day": np.arange(len(cost)), "cost_usd": cost, "co2_kg": CO2, "energy_kwh": np.full(len(cost), 400.0)}
+    )
     evals = pd.DataFrame({"day": [0, 500, 1000, 1000, 1004], "cost_usd": [90.0, 60.0, 99.0, 30.0, 25.0]})
     return Trial(group=group, kind="online_sac", summary=SUMMARY, days=days, evals=evals)
 
