@@ -158,7 +158,13 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
     def state() -> tuple[bool, bool]:
         trials = sorted(p for p in out.glob("SweepTrial_*") if p.is_dir())
         done = [any(r.get("done") for r in _rows(t)) for t in trials]
-        started = [bool(list(t.glob("checkpoint_*"))) and not d for t, d in zip(trials, done, strict=True)]
+        states = [s.stat().st_mtime for s in out.glob("experiment_state-*.json")]
+
+        def known(trial: Path) -> bool:  # Tune saved its state after the 2nd checkpoint: the 1st is registered
+            found = sorted(trial.glob("checkpoint_*"))
+            return len(found) >= 2 and bool(states) and max(states) > found[-1].stat().st_mtime
+
+        started = [known(t) and not d for t, d in zip(trials, done, strict=True)]
         return any(done), any(started)
 
     try:
