@@ -85,6 +85,26 @@ def summary_dataset(run_dir: Path) -> str:
     return json.loads((run_dir / "experiment.json").read_text())["pretrain"]["dataset"]
 
 
+def test_an_interrupted_pretraining_restores_from_its_checkpoint(pretrained):
+    """Tune resumes a killed pretraining through Algorithm.restore_from_path, which in RLlib 2.60
+    syncs weights to env runners an offline algorithm does not have (it failed so, 'NoneType'
+    object has no attribute 'sync_weights'); the suite's SAC restores without them."""
+    from rllib_office.orchestration.algo_config import algorithm_config
+    from rllib_office.orchestration.runs import final_checkpoint
+
+    out, summary = pretrained
+    exp = load_experiment(EXPERIMENTS / "pretrain_sac_smoke.yaml", {"pretrain": {"dataset": summary_dataset(out)}})
+    algo = algorithm_config(exp).build_algo()
+    try:
+        assert algo.env_runner_group is None  # offline: nothing to sync
+        algo.restore_from_path(final_checkpoint(out))
+        assert algo._simulated_days == summary["simulated_days"]  # the run's own state came back
+        algo.train()  # and it trains on from there
+        assert algo._simulated_days > summary["simulated_days"]
+    finally:
+        algo.stop()
+
+
 def test_offline_online_smoke_starts_from_pretraining(pretrained, tmp_path):
     pre_dir, pre = pretrained
     exp = load_experiment(EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": str(pre_dir)})

@@ -27,6 +27,7 @@ from ray.rllib.core.columns import Columns
 from ray.rllib.core.rl_module.rl_module import RLModuleSpec
 from ray.rllib.execution.rollout_ops import synchronous_parallel_sample
 from ray.rllib.utils.annotations import override
+from ray.rllib.utils.checkpoints import Checkpointable
 from ray.rllib.utils.metrics import (
     ENV_RUNNER_RESULTS,
     ENV_RUNNER_SAMPLING_TIMER,
@@ -183,6 +184,16 @@ class OfficeSAC(SAC):
         return TransitionReplayBuffer(capacity, seed=self.config.seed or 0)
 
     # -- weights -----------------------------------------------------------------------------
+    @override(SAC)
+    def restore_from_path(self, path: str | Path, *args: Any, **kwargs: Any) -> None:
+        """RLlib 2.60's Algorithm.restore_from_path syncs the restored weights to the env runners,
+        which an offline algorithm (pretraining) does not have: there, restore the components
+        alone, so a killed pretraining resumes from its checkpoint."""
+        if self.env_runner_group is None:
+            Checkpointable.restore_from_path(self, path, *args, **kwargs)
+        else:
+            super().restore_from_path(path, *args, **kwargs)
+
     def load_module_weights(self, checkpoint: str | Path) -> None:
         """The RLModule's weights from an algorithm checkpoint (optimizers start fresh), and the
         temperature too when `initial_alpha_from_weights`; the env runners get the weights."""
