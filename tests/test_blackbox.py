@@ -201,3 +201,14 @@ def test_sac_explores_only_on_every_kth_iteration(ray_session):
         np.testing.assert_allclose(points[per], want, rtol=1e-5)
     finally:
         algo.stop()
+
+
+def test_cmaes_runs_on_the_real_time_price_office():
+    """With a catalogue of day tariffs there is no single TOU vector: the search starts from TOU of
+    the catalogue's mean tariff (it failed in setup, 'it has no single tariff_usd_per_kwh')."""
+    scenario = load_scenario("officelearn-2021-rtp")
+    days = _days("cmaes", {**SHORT["cmaes"], "scenario": "officelearn-2021-rtp"})
+    assert len(days) == SHORT["cmaes"]["blackbox"]["real_days"]
+    first = np.asarray(days["points"].iloc[0])
+    mean_tou = scenario.points_max / 2 * (np.clip(scenario.tariff_catalogue.mean(axis=0), -1, 1) + 1)
+    np.testing.assert_allclose(first, mean_tou)  # the first candidate: TOU of the mean tariff

@@ -86,3 +86,17 @@ def test_a_sampled_sweep_runs_num_samples_trials_each_with_its_own_draw(ray_sess
     for t in trials:  # the trial ran the drawn value, and its group says which
         exp = json.loads((out / t["trial"] / "experiment.json").read_text())
         assert exp["sac"]["tau"] == t["params"]["sac.tau"] and f"sac.tau={exp['sac']['tau']}" in t["group"]
+
+
+def test_a_trial_that_died_in_setup_is_reported_and_the_others_written(tmp_path):
+    """Tune keeps no config for a trial whose actor died in setup; write_trials must still write
+    every finished trial's tables and trials.json, and say which trial to retry with --resume
+    (it raised AttributeError on `result.config.items()` and wrote nothing)."""
+    from types import SimpleNamespace
+
+    from rllib_office.orchestration.sweeps import SweepIncomplete, write_trials
+
+    dead = SimpleNamespace(path=str(tmp_path / "SweepTrial_dead"), config=None, error=RuntimeError("setup failed"))
+    with pytest.raises(SweepIncomplete, match="SweepTrial_dead: setup failed"):
+        write_trials(None, [dead], tmp_path)
+    assert json.loads((tmp_path / "trials.json").read_text()) == [{"trial": "SweepTrial_dead", "status": "error"}]

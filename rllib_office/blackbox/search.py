@@ -88,8 +88,9 @@ class DaySearch:
         self.explore_every = b.explore_every_days
         self.min_days = b.incumbent_min_days
         start = None
-        if b.start_from == "tou":
-            a = tou_action(load_scenario(exp.scenario, **exp.scenario_overrides))
+        if b.start_from == "tou":  # with a catalogue of day tariffs: TOU of their mean (one vector a day)
+            scenario = load_scenario(exp.scenario, **exp.scenario_overrides)
+            a = tou_action(scenario, scenario.tariff_catalogue.mean(axis=0))
             start = {name: float(v) for name, v in zip(PARAMS, a, strict=True)}
         self.study = optuna.create_study(direction="minimize", sampler=make_sampler(exp, start))
         if start is not None:  # TOU is the first candidate (and CMA-ES's mean)

@@ -201,6 +201,10 @@ def write_trials(constants: Any, grid: Any, out: Path) -> list[dict[str, Any]]:
     index, errors = [], []
     for result in grid:
         trial_dir = Path(result.path)
+        if result.config is None:  # its actor died in setup: Tune kept no config (--resume retries it)
+            errors.append(f"{trial_dir.name}: {result.error}")
+            index.append({"trial": trial_dir.name, "status": "error"})
+            continue
         params = {k: v for k, v in result.config.items()}
         exp = constants.trial_experiment(params)
         label = constants.resolved.labels[params["experiment"]]
