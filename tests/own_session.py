@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
+import time
 from pathlib import Path
 
 
@@ -51,3 +52,18 @@ def checkpoint_known_to_tune(experiment: Path, checkpoints: int = 2) -> bool:
         and bool(states)
         and max(s.stat().st_mtime for s in states) > found[-1].stat().st_mtime
     )
+
+
+def kill_once_restorable(cmd: list[str], env: dict[str, str], run: Path, timeout: float = 240) -> None:
+    """Start a `train` command, wait until Tune's saved state registers a checkpoint of the run
+    (`run/tune/NAME`), then SIGKILL its session: the same command must then resume from there."""
+    first = start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + timeout
+        while time.time() < deadline and first.poll() is None:
+            if any(checkpoint_known_to_tune(e) for e in run.glob("tune/*") if e.is_dir()):
+                break
+            time.sleep(0.5)
+        assert first.poll() is None, "the run ended before it could be killed"
+    finally:
+        kill(first)  # its session only: never pytest's own process group

@@ -10,9 +10,7 @@ from __future__ import annotations
 import json
 import math
 import os
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -108,28 +106,13 @@ def test_offline_dagger_starts_from_given_weights(dagger_run, tmp_path):
     assert summary["simulated_days"] == planning + weights_summary["simulated_days"]
 
 
-def _checkpoint_known_to_tune(run: Path) -> bool:
-    """Tune saved its experiment state (throttled) after a second trial checkpoint was written, so
-    the first is registered there: a restore starts from a checkpoint, not from day 0."""
-    checkpoints = sorted(run.glob("tune/*/*/checkpoint_*"))
-    states = list(run.glob("tune/*/experiment_state-*.json"))
-    return len(checkpoints) >= 2 and max(s.stat().st_mtime for s in states) > checkpoints[1].stat().st_mtime
-
-
 def test_resume_after_kill_continues_the_schedule(tmp_path):
     run = tmp_path / "run"
     cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "dagger_sac_smoke.yaml"),
            "--out", str(run), "--num-cpus", "2", "--set", "online.checkpoint_every_iterations=1",
            "--set", "online.real_days=250"]  # fmt: skip
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
-    first = own_session.start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
-        deadline = time.time() + 240
-        while not _checkpoint_known_to_tune(run) and time.time() < deadline and first.poll() is None:
-            time.sleep(0.5)
-        assert first.poll() is None, "the run ended before it could be killed"
-    finally:
-        own_session.kill(first)  # its session only: never pytest's own process group
+    own_session.kill_once_restorable(cmd, env, run)
     assert not (run / "summary.json").exists()
     second = own_session.run(cmd, env, timeout=600)
     assert second.returncode == 0, second.stderr[-2000:]

@@ -147,10 +147,6 @@ def test_pretrained_weights_really_arrive(pretrained):
         algo.stop()
 
 
-def _known_to_tune(run: Path) -> bool:
-    return any(own_session.checkpoint_known_to_tune(e) for e in run.glob("tune/*") if e.is_dir())
-
-
 def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
     run = tmp_path / "run"
     cmd = [
@@ -169,14 +165,7 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
         "online.checkpoint_every_iterations=4",
     ]
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
-    first = own_session.start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
-        deadline = time.time() + 240
-        while not _known_to_tune(run) and time.time() < deadline and first.poll() is None:
-            time.sleep(0.5)
-        assert first.poll() is None, "the run ended before it could be killed"
-    finally:
-        own_session.kill(first)  # its session only: never pytest's own process group
+    own_session.kill_once_restorable(cmd, env, run)
     assert not (run / "summary.json").exists()
     second = own_session.run(cmd, env, timeout=600)
     assert second.returncode == 0, second.stderr[-2000:]
