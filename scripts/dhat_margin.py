@@ -11,11 +11,11 @@ points) and over random integer-valued signals (which carry ties), and prints it
 from __future__ import annotations
 
 import argparse
-import itertools
 import math
 
 import numpy as np
 
+from rllib_office.sim.baselines import ordering_chunks
 from rllib_office.sim.office import Office
 from rllib_office.sim.scenario import HOURS, load_scenario
 
@@ -23,11 +23,9 @@ from rllib_office.sim.scenario import HOURS, load_scenario
 def lowest_day_wh(office: Office, random_days: int, chunk: int = 400_000, seed: int = 0) -> tuple[float, float]:
     """(lowest over all strict orderings, lowest over `random_days` random integer signals), Wh/person/day."""
     pmax = office.scenario.points_max
-    levels = np.linspace(0.0, pmax, HOURS)
-    perms = itertools.permutations(range(HOURS))
     lowest = math.inf
-    while len(ranks := np.fromiter(itertools.islice(perms, chunk), dtype=np.dtype((np.int8, HOURS)))):
-        lowest = min(lowest, float(office.mean_demand(levels[ranks]).sum(axis=1).min()))
+    for p in ordering_chunks(pmax, chunk):
+        lowest = min(lowest, float(office.mean_demand(p).sum(axis=1).min()))
     rng = np.random.default_rng(seed)
     ties = rng.integers(0, int(pmax) + 1, size=(random_days, HOURS)).astype(np.float64)
     return lowest, float(office.mean_demand(ties).sum(axis=1).min())

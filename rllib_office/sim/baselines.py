@@ -27,6 +27,7 @@ import itertools
 import json
 import math
 import os
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -110,20 +111,22 @@ class OracleSettings:
     realized_days: int = 20_000  # a noisy office: seeded days behind each realized figure
 
 
+def ordering_chunks(points_max: float, chunk: int) -> Iterator[np.ndarray]:
+    """Every strict ordering of the 10 points, as ranks spread evenly over [0, points_max],
+    in arrays of at most `chunk` days (N, 10): the exhaustive searches' one enumeration."""
+    levels = np.linspace(0.0, points_max, HOURS)
+    perms = itertools.permutations(range(HOURS))
+    while len(ranks := np.fromiter(itertools.islice(perms, chunk), dtype=np.dtype((np.int8, HOURS)))):
+        yield levels[ranks]
+
+
 def _exhaustive(office: Office, settings: OracleSettings) -> tuple[np.ndarray, float, dict[str, Any]]:
     """Every strict ordering of the points, as ranks spread evenly over [0, points_max]."""
-    levels = np.linspace(0.0, office.scenario.points_max, HOURS)
-    perms = itertools.permutations(range(HOURS))
-    dtype = np.dtype((np.int8, HOURS))
     best_cost, best_p, n = math.inf, None, 0
-    while True:
-        ranks = np.fromiter(itertools.islice(perms, settings.chunk), dtype=dtype)
-        if len(ranks) == 0:
-            break
-        p = levels[ranks]
+    for p in ordering_chunks(office.scenario.points_max, settings.chunk):
         cost = office.cost_per_day(p)
         i = int(np.argmin(cost))
-        n += len(ranks)
+        n += len(p)
         if cost[i] < best_cost - 1e-12:
             best_cost, best_p = float(cost[i]), p[i]
     info = {"method": f"exhaustive over all {math.factorial(HOURS):,} orderings", "evaluations": n}
@@ -269,18 +272,11 @@ def _with_realized(office: Office, r: BaselineResult, settings: OracleSettings) 
 def _exhaustive_many(office: Office, tariffs: np.ndarray, settings: OracleSettings) -> list[tuple]:
     """`_exhaustive` for several tariffs (K, 10) in one pass: each chunk's demand is computed
     once and billed under every tariff (by `Office.outcome`)."""
-    levels = np.linspace(0.0, office.scenario.points_max, HOURS)
-    perms = itertools.permutations(range(HOURS))
-    dtype = np.dtype((np.int8, HOURS))
     best = [(math.inf, None)] * len(tariffs)
     n = 0
-    while True:
-        ranks = np.fromiter(itertools.islice(perms, settings.chunk), dtype=dtype)
-        if len(ranks) == 0:
-            break
-        p = levels[ranks]
+    for p in ordering_chunks(office.scenario.points_max, settings.chunk):
         dbar = office.mean_demand(p)
-        n += len(ranks)
+        n += len(p)
         for k, g in enumerate(tariffs):
             cost = office.outcome(p, dbar, g).cost_usd
             i = int(np.argmin(cost))
