@@ -148,7 +148,7 @@ def _rows(trial_dir: Path) -> list[dict]:
 
 
 def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_path):
-    days = 120
+    days = 300  # long enough that the kill lands while Tune knows the second trial's checkpoint
     sweep = _sweep_file(tmp_path, overrides={"online": {"real_days": days, "checkpoint_every_iterations": 3}})
     out = tmp_path / "exp"
     cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(sweep), "--out", str(out), "--num-cpus", "2"]
