@@ -9,6 +9,7 @@ session, and only that group is ever signalled.
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -41,27 +42,42 @@ def run(cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.Compl
     return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
 
 
-def checkpoint_known_to_tune(experiment: Path, checkpoints: int = 2) -> bool:
-    """Tune saved its experiment state (throttled; TUNE_GLOBAL_CHECKPOINT_S) after the trial's
-    `checkpoints`-th checkpoint was written, so an earlier one is registered there: a restore then
-    starts from a checkpoint. Killed before that, the resumed run rightly starts from day 0."""
-    found = sorted(experiment.glob("*/checkpoint_*"))
-    states = list(experiment.glob("experiment_state-*.json"))
-    return (
-        len(found) >= checkpoints
-        and bool(states)
-        and max(s.stat().st_mtime for s in states) > found[-1].stat().st_mtime
-    )
+def saved_trials(experiment: Path) -> list[dict]:
+    """What Tune's last saved experiment state (throttled; TUNE_GLOBAL_CHECKPOINT_S) says of each
+    trial: {"status", "iteration"}. Read from the state's content, not from file times: a restore
+    starts from what this file registers, nothing else. A file caught mid-write reads as empty."""
+    states = sorted(experiment.glob("experiment_state-*.json"))
+    if not states:
+        return []
+    try:
+        data = json.loads(states[-1].read_text())
+    except (OSError, ValueError):
+        return []
+    trials = []
+    for spec, runtime in data.get("trial_data", []):
+        spec = json.loads(spec) if isinstance(spec, str) else spec
+        runtime = json.loads(runtime) if isinstance(runtime, str) else runtime
+        last = runtime.get("last_result") or {}
+        trials.append({"status": spec.get("status"), "iteration": int(last.get("training_iteration", 0))})
+    return trials
 
 
-def kill_once_restorable(cmd: list[str], env: dict[str, str], run: Path, timeout: float = 240) -> None:
+def restorable(trial: dict, checkpoint_every: int) -> bool:
+    """A running trial whose saved state has seen the result that carried its first checkpoint."""
+    return trial["status"] == "RUNNING" and trial["iteration"] >= checkpoint_every
+
+
+def kill_once_restorable(
+    cmd: list[str], env: dict[str, str], run: Path, checkpoint_every: int, timeout: float = 240
+) -> None:
     """Start a `train` command, wait until Tune's saved state registers a checkpoint of the run
     (`run/tune/NAME`), then SIGKILL its session: the same command must then resume from there."""
     first = start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         deadline = time.time() + timeout
         while time.time() < deadline and first.poll() is None:
-            if any(checkpoint_known_to_tune(e) for e in run.glob("tune/*") if e.is_dir()):
+            saved = [t for e in run.glob("tune/*") if e.is_dir() for t in saved_trials(e)]
+            if any(restorable(t, checkpoint_every) for t in saved):
                 break
             time.sleep(0.5)
         assert first.poll() is None, "the run ended before it could be killed"

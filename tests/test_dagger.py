@@ -112,7 +112,7 @@ def test_resume_after_kill_continues_the_schedule(tmp_path):
            "--out", str(run), "--num-cpus", "2", "--set", "online.checkpoint_every_iterations=1",
            "--set", "online.real_days=250"]  # fmt: skip
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
-    own_session.kill_once_restorable(cmd, env, run)
+    own_session.kill_once_restorable(cmd, env, run, checkpoint_every=1)
     assert not (run / "summary.json").exists()
     second = own_session.run(cmd, env, timeout=600)
     assert second.returncode == 0, second.stderr[-2000:]

@@ -148,30 +148,22 @@ def _rows(trial_dir: Path) -> list[dict]:
 
 
 def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_path):
-    days = 300  # long enough that the kill lands while Tune knows the second trial's checkpoint
-    sweep = _sweep_file(tmp_path, overrides={"online": {"real_days": days, "checkpoint_every_iterations": 3}})
+    days, every = 1000, 3  # trial 2 runs ~100 iterations: the poll sees it mid-run even on a fast machine
+    sweep = _sweep_file(tmp_path, overrides={"online": {"real_days": days, "checkpoint_every_iterations": every}})
     out = tmp_path / "exp"
     cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(sweep), "--out", str(out), "--num-cpus", "2"]
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
     first = own_session.start(cmd, env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
-    def state() -> tuple[bool, bool]:
-        trials = sorted(p for p in out.glob("SweepTrial_*") if p.is_dir())
-        done = [any(r.get("done") for r in _rows(t)) for t in trials]
-        states = [s.stat().st_mtime for s in out.glob("experiment_state-*.json")]
-
-        def known(trial: Path) -> bool:  # Tune saved its state after the 2nd checkpoint: the 1st is registered
-            found = sorted(trial.glob("checkpoint_*"))
-            return len(found) >= 2 and bool(states) and max(states) > found[-1].stat().st_mtime
-
-        started = [known(t) and not d for t, d in zip(trials, done, strict=True)]
-        return any(done), any(started)
+    def ready(saved: list[dict]) -> bool:  # Tune's saved state: one trial over, one restorable mid-run
+        return any(t["status"] == "TERMINATED" for t in saved) and any(own_session.restorable(t, every) for t in saved)
 
     try:
-        deadline = time.time() + 300
-        while not all(state()) and time.time() < deadline and first.poll() is None:
+        deadline, saved = time.time() + 300, []
+        while not ready(saved) and time.time() < deadline and first.poll() is None:
             time.sleep(0.5)
-        assert first.poll() is None and all(state()), "the sweep ended (or stalled) before it could be killed"
+            saved = own_session.saved_trials(out)
+        assert first.poll() is None and ready(saved), f"the sweep ended or stalled before the kill; Tune saved {saved}"
     finally:
         own_session.kill(first)  # its session only: never pytest's own process group
     finished_before = {t.name: len(_rows(t)) for t in out.glob("SweepTrial_*") if any(r["done"] for r in _rows(t))}

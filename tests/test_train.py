@@ -165,7 +165,7 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
         "online.checkpoint_every_iterations=4",
     ]
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
-    own_session.kill_once_restorable(cmd, env, run)
+    own_session.kill_once_restorable(cmd, env, run, checkpoint_every=4)
     assert not (run / "summary.json").exists()
     second = own_session.run(cmd, env, timeout=600)
     assert second.returncode == 0, second.stderr[-2000:]
