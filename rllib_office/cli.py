@@ -72,7 +72,7 @@ def baselines(
     as_json: bool = typer.Option(False, "--json", help="Print a JSON object instead of a table."),
 ) -> None:
     """TOU, Flat and Oracle: $/day, $/yr (Social Game included), kWh/day, kg CO2/yr."""
-    from rllib_office.orchestration.tables import baselines_table
+    from rllib_office.orchestration.report.terminal import baselines_table
     from rllib_office.sim.baselines import all_baselines
     from rllib_office.sim.scenario import load_scenario
 
@@ -101,7 +101,7 @@ def quickstart(
     """The main job: baselines, the quickstart dataset, a pretraining, Online against
     Offline-Online SAC (tune_configs/sweeps/quickstart.yaml), then two figures and results.md
     in OUT/sweep/report. A rerun keeps what is done."""
-    from rllib_office.orchestration.quickstart import run_quickstart
+    from rllib_office.orchestration.training.quickstart import run_quickstart
 
     run_quickstart(out, checked_cpus(num_cpus))
 
@@ -176,8 +176,8 @@ def train(
 ) -> None:
     """Run one experiment (a Ray Tune run of one trial) and write its tables and summary."""
     from rllib_office.config_files import parse_sets
-    from rllib_office.orchestration.experiment import load_experiment
-    from rllib_office.orchestration.runs import run_experiment
+    from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.training.train import run_experiment
 
     num_cpus = checked_cpus(num_cpus)
     exp = load_experiment(config, parse_sets(set_))
@@ -196,7 +196,7 @@ def bench_learner_cmd(
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """RLlib SAC updates/s (online and offline) against a plain-torch SAC update, same networks."""
-    from rllib_office.orchestration.bench_learner import bench_learner
+    from rllib_office.orchestration.bench.learner import bench_learner
 
     r = bench_learner(seconds, dataset, rounds)
     if as_json:
@@ -218,7 +218,7 @@ def bench_protocol_cmd(
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """Real days/s of the Online SAC protocol: the suite (a Tune trial) against plain torch."""
-    from rllib_office.orchestration.bench_protocol import bench_protocol
+    from rllib_office.orchestration.bench.protocol import bench_protocol
 
     r = bench_protocol(real_days, rounds, num_cpus, marginal)
     if as_json:
@@ -252,7 +252,7 @@ def bench_env_cmd(
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """Days per second of env.step: the paper's offices and the harder ones (docs/offices.md)."""
-    from rllib_office.orchestration.bench_env import bench_env
+    from rllib_office.orchestration.bench.env import bench_env
 
     results = [bench_env(name, days) for name in scenario]
     if as_json:
@@ -300,8 +300,8 @@ def sweep(
 ) -> None:
     """A Ray Tune experiment of many trials (experiments x grid x seeds); tables per trial."""
     from rllib_office.config_files import parse_sets
-    from rllib_office.orchestration.sweep_config import load_sweep
-    from rllib_office.orchestration.sweeps import SweepIncomplete, run_sweep
+    from rllib_office.orchestration.config.sweep import load_sweep
+    from rllib_office.orchestration.training.sweep import SweepIncomplete, run_sweep
 
     num_cpus = checked_cpus(num_cpus)
     resolved = load_sweep(config, parse_sets(set_))
@@ -322,7 +322,7 @@ def ls_trials(
     ),
 ) -> None:
     """The trials of a sweep or run, as `tune ls` lists them (any relative or absolute path)."""
-    from rllib_office.orchestration.listing import list_trials
+    from rllib_office.orchestration.training.listing import list_trials
 
     list_trials(experiment_dir)
 
@@ -333,7 +333,7 @@ def report(
     experiment_dir: Path = typer.Argument(..., help="A sweep folder (rllib-office sweep --out)."),
 ) -> None:
     """The sweep's figures: cost against real days (PNG) and results.md beside the paper's figures."""
-    from rllib_office.orchestration.report import build_report
+    from rllib_office.orchestration.report.build import build_report
 
     out = build_report(experiment_dir)
     typer.echo((out / "results.md").read_text())
@@ -347,7 +347,7 @@ def export(
     dest: Path = typer.Argument(..., help="Where to keep its tables, e.g. docs/results/NAME."),
 ) -> None:
     """Copy a sweep's tables and summaries (no checkpoints) so `rllib-office report DEST` regenerates its report."""
-    from rllib_office.orchestration.export import export_tables
+    from rllib_office.orchestration.report.export import export_tables
 
     trials = export_tables(sweep_dir, dest)
     typer.echo(f"{len(trials)} trials' tables in {dest}; rllib-office report {dest} regenerates the report")
@@ -363,7 +363,7 @@ def submit(
     dry_run: bool = typer.Option(False, "--dry-run", help="Print the `ray job submit` command only."),
 ) -> None:
     """Run an rllib-office command on a Ray cluster: `rllib-office submit -- sweep paper_figure`."""
-    from rllib_office.orchestration.submit import submit as submit_job
+    from rllib_office.orchestration.cluster.submit import submit as submit_job
 
     raise typer.Exit(submit_job(list(ctx.args), address, token_file, wait, dry_run))
 
@@ -377,8 +377,8 @@ def bench_sweep_cmd(
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """A whole sweep's wall time on this machine, extrapolated from a measured fraction of it."""
-    from rllib_office.orchestration.bench_sweep import extrapolate
-    from rllib_office.orchestration.sweep_config import load_sweep
+    from rllib_office.orchestration.bench.sweep import extrapolate
+    from rllib_office.orchestration.config.sweep import load_sweep
 
     r = extrapolate(load_sweep(full), fraction_dir, pretrain_s)
     if as_json:

@@ -16,7 +16,7 @@ import numpy as np
 
 from rllib_office.blackbox.controller import BlackBoxController
 from rllib_office.config_files import parse_sets
-from rllib_office.orchestration.experiment import load_experiment
+from rllib_office.orchestration.config.experiment import load_experiment
 from rllib_office.paths import CONFIG_DIR
 from rllib_office.sim.baselines import all_baselines
 from rllib_office.sim.scenario import load_scenario

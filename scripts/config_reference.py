@@ -56,9 +56,10 @@ def yaml_comments(section: str) -> dict[str, str]:
 
 
 SECTIONS = [  # (title, where the files are, the models to document)
-    ("Experiments", "tune_configs/experiments/ (rllib-office train FILE)", "rllib_office.orchestration.experiment",
+    ("Experiments", "tune_configs/experiments/ (rllib-office train FILE)",
+     "rllib_office.orchestration.config.experiment",
      ["Experiment", "SACParams", "OnlineSchedule", "PretrainSchedule", "PlanningSchedule", "ScoreParams"]),
-    ("Sweeps", "tune_configs/sweeps/ (rllib-office sweep NAME)", "rllib_office.orchestration.sweep_config",
+    ("Sweeps", "tune_configs/sweeps/ (rllib-office sweep NAME)", "rllib_office.orchestration.config.sweep",
      ["Sweep", "ExperimentRef", "Domain", "PretrainStage", "Resources"]),
     ("Datasets", "tune_configs/datasets/ (rllib-office dataset generate NAME)", "rllib_office.data.config",
      ["DatasetConfig", "Uniform", "BehaviourSpec"]),

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from rllib_office.orchestration.scores import data_cost_days
+from rllib_office.orchestration.scoring import data_cost_days
 from rllib_office.sim.kpi import annual_cost_usd
 from rllib_office.sim.scenario import load_scenario
 
@@ -100,8 +100,8 @@ def _group_table(runs: pd.DataFrame) -> pd.DataFrame:
 
 def _plot(folders: list[Path], days_cut: int | None, out: Path) -> None:
     """The report's figures (rllib-office report) for plain run folders, one group per experiment."""
-    from rllib_office.orchestration.report_plot import plot_groups
-    from rllib_office.orchestration.report_tables import Trial
+    from rllib_office.orchestration.report.plot import plot_groups
+    from rllib_office.orchestration.report.tables import Trial
     from rllib_office.sim.baselines import all_baselines
 
     trials = []

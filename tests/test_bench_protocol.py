@@ -3,8 +3,8 @@ reference: if it did other work, the ratio would mean nothing). No timing is ass
 
 from __future__ import annotations
 
-from rllib_office.orchestration.bench_protocol import torch_protocol
-from rllib_office.orchestration.experiment import load_experiment
+from rllib_office.orchestration.bench.protocol import torch_protocol
+from rllib_office.orchestration.config.experiment import load_experiment
 from rllib_office.paths import CONFIG_DIR
 
 

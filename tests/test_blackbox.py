@@ -18,7 +18,7 @@ import pytest
 from rllib_office.blackbox.controller import BlackBoxController
 from rllib_office.config_files import read_config
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.experiment import load_experiment
+from rllib_office.orchestration.config.experiment import load_experiment
 from rllib_office.rl.bookkeeping import DAY_COLUMNS
 from rllib_office.sim.baselines import all_baselines
 from rllib_office.sim.scenario import load_scenario
@@ -180,7 +180,7 @@ def test_sac_explores_only_on_every_kth_iteration(ray_session):
     target entropy reaches the learner."""
     from ray.rllib.core import DEFAULT_MODULE_ID
 
-    from rllib_office.orchestration.algo_config import algorithm_config
+    from rllib_office.orchestration.training.algo_config import algorithm_config
 
     over = {"online": {"explore_every_iterations": 2, "learning_starts_days": 0, "updates_per_day": 0}}
     exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml", {**over, "sac": {"target_entropy": -20.0}})

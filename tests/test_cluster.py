@@ -175,7 +175,7 @@ def test_smoke_sweep_submitted_as_a_job_runs_on_both_nodes_then_both_stop(ray_se
 
 
 def test_submit_carries_the_repository_without_venv_results_or_data():
-    from rllib_office.orchestration.submit import auth_env, runtime_env, submit_command
+    from rllib_office.orchestration.cluster.submit import auth_env, runtime_env, submit_command
 
     env = runtime_env()
     assert Path(env["working_dir"]) == ROOT and {".venv", "results", "offline_data"} <= set(env["excludes"])

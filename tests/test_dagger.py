@@ -19,9 +19,9 @@ import pandas as pd
 import pytest
 
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.experiment import Experiment, load_experiment
-from rllib_office.orchestration.runs import run_experiment
-from rllib_office.orchestration.tune_files import read_results
+from rllib_office.orchestration.config.experiment import Experiment, load_experiment
+from rllib_office.orchestration.training.train import run_experiment
+from rllib_office.orchestration.training.tune_files import read_results
 from rllib_office.planning.model import load_planning_model
 from rllib_office.rl.sac import PLANNING_DIR
 from rllib_office.sim.baselines import tou_points
@@ -33,7 +33,7 @@ EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiment
 def _results(run: Path) -> list[dict]:
     """Tune's results, one per training iteration (both sessions of a resumed run, in order)."""
     (path,) = run.glob("tune/*/*/result.json")
-    return read_results(path)  # a line torn by a SIGKILL is left out (rllib_office.orchestration.tune_files)
+    return read_results(path)  # a line torn by a SIGKILL is left out (rllib_office.orchestration.training.tune_files)
 
 
 def _planning_after(exp: Experiment, blending_iterations: int) -> int:

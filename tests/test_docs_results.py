@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from rllib_office.orchestration.report import build_report
+from rllib_office.orchestration.report.build import build_report
 
 ROOT = Path(__file__).resolve().parents[1]
 KEPT = sorted(p for p in (ROOT / "docs" / "results").iterdir() if (p / "sweep.json").exists())

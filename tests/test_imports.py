@@ -117,9 +117,9 @@ def test_sac_behaviour_is_found_without_importing_it_first():
     code = (
         "import sys\n"
         "from rllib_office.data.behaviour import get_behaviour\n"
-        "assert 'rllib_office.orchestration.sac_behaviour' not in sys.modules\n"
+        "assert 'rllib_office.orchestration.training.sac_behaviour' not in sys.modules\n"
         "fn = get_behaviour('sac')\n"
-        "assert fn.__module__ == 'rllib_office.orchestration.sac_behaviour', fn.__module__\n"
+        "assert fn.__module__ == 'rllib_office.orchestration.training.sac_behaviour', fn.__module__\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr[-2000:]

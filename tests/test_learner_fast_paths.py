@@ -17,8 +17,8 @@ from ray.rllib.algorithms.sac.torch.sac_torch_learner import SACTorchLearner
 from ray.rllib.core import DEFAULT_MODULE_ID
 from ray.rllib.core.columns import Columns
 
-from rllib_office.orchestration.algo_config import algorithm_config
-from rllib_office.orchestration.experiment import load_experiment
+from rllib_office.orchestration.config.experiment import load_experiment
+from rllib_office.orchestration.training.algo_config import algorithm_config
 from rllib_office.paths import CONFIG_DIR
 from rllib_office.rl.learner import OfficeSACTorchLearner
 from rllib_office.rl.module import SACMLPTorchRLModule

@@ -12,8 +12,8 @@ import torch
 from ray.rllib.core import DEFAULT_MODULE_ID
 from ray.rllib.core.columns import Columns
 
-from rllib_office.orchestration.algo_config import algorithm_config
-from rllib_office.orchestration.experiment import Experiment, load_experiment
+from rllib_office.orchestration.config.experiment import Experiment, load_experiment
+from rllib_office.orchestration.training.algo_config import algorithm_config
 from rllib_office.rl.replay import learner_batch
 from rllib_office.sim.env import OfficeEnv
 

@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 from ray.rllib.core.columns import Columns
 
-from rllib_office.orchestration.algo_config import algorithm_config
-from rllib_office.orchestration.experiment import load_experiment
+from rllib_office.orchestration.config.experiment import load_experiment
+from rllib_office.orchestration.training.algo_config import algorithm_config
 from rllib_office.rl.replay import learner_batch
 from rllib_office.sim.env import OfficeEnv
 

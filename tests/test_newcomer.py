@@ -87,7 +87,7 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
 
 def test_named_datasets_live_in_one_place(tmp_path, monkeypatch):
     """The quickstart's sweep names its dataset; the data root decides its folder for every command."""
-    from rllib_office.orchestration.sweep_config import load_sweep
+    from rllib_office.orchestration.config.sweep import load_sweep
 
     monkeypatch.setenv(DATA_ENV, str(tmp_path))
     resolved = load_sweep("quickstart")  # a missing named dataset is fine: the sweep makes it
@@ -135,8 +135,8 @@ def test_ls_lists_a_tune_experiment_by_a_relative_path(ray_session, tmp_path, mo
 
 
 def test_a_sweep_makes_a_missing_named_dataset(ray_session, tmp_path, monkeypatch, capsys):
-    from rllib_office.orchestration.sweep_config import load_sweep
-    from rllib_office.orchestration.sweeps import make_missing_datasets
+    from rllib_office.orchestration.config.sweep import load_sweep
+    from rllib_office.orchestration.training.sweep import make_missing_datasets
 
     monkeypatch.setenv(DATA_ENV, str(tmp_path))
     resolved = load_sweep("pretrain_ablation_smoke")
@@ -150,8 +150,8 @@ def test_a_sweep_makes_a_missing_named_dataset(ray_session, tmp_path, monkeypatc
 def test_the_report_explains_the_gap_between_deployed_and_policy_costs():
     import pandas as pd
 
-    from rllib_office.orchestration.report_tables import Trial, group_figures
-    from rllib_office.orchestration.report_text import group_lines, shows_markdown
+    from rllib_office.orchestration.report.tables import Trial, group_figures
+    from rllib_office.orchestration.report.text import group_lines, shows_markdown
     from rllib_office.sim.baselines import all_baselines
     from rllib_office.sim.scenario import load_scenario
 
@@ -195,7 +195,7 @@ def test_a_progress_bar_in_a_log_file_writes_a_few_plain_lines(capsys):
 
 
 def test_a_resumed_quickstart_says_what_it_kept_and_what_it_runs(tmp_path):
-    from rllib_office.orchestration.quickstart import resumed_text
+    from rllib_office.orchestration.training.quickstart import resumed_text
 
     (tmp_path / "pretrain").mkdir()
     (tmp_path / "pretrain" / "summary.json").write_text("{}")
@@ -221,8 +221,8 @@ def test_the_configuration_reference_is_current():
 
 def test_an_online_run_keeps_only_its_last_checkpoints(ray_session, tmp_path):
     """checkpoints_to_keep: 2 of the 5 checkpoints of a 100-day run stay on disk, the last among them."""
-    from rllib_office.orchestration.experiment import load_experiment
-    from rllib_office.orchestration.runs import run_experiment
+    from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.training.train import run_experiment
 
     online = {"real_days": 100, "checkpoint_every_iterations": 2, "checkpoints_to_keep": 2}
     exp = load_experiment(ONLINE, {"online": online})
@@ -233,8 +233,8 @@ def test_an_online_run_keeps_only_its_last_checkpoints(ray_session, tmp_path):
 
 
 def test_a_sweep_resumes_across_changed_words_but_not_changed_trials():
-    from rllib_office.orchestration.sweep_config import load_sweep
-    from rllib_office.orchestration.sweeps import _what_runs
+    from rllib_office.orchestration.config.sweep import load_sweep
+    from rllib_office.orchestration.training.sweep import _what_runs
 
     base = load_sweep("quickstart").model_dump(mode="json")
     reworded = load_sweep("quickstart", {"expect": "other words", "description": "x"}).model_dump(mode="json")

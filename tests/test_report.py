@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rllib_office.orchestration.report_tables import Stat, Trial, group_figures, mean_curve
+from rllib_office.orchestration.report.tables import Stat, Trial, group_figures, mean_curve
 from rllib_office.sim.baselines import all_baselines
 from rllib_office.sim.scenario import load_scenario
 
@@ -90,7 +90,7 @@ def test_savings_against_flat_by_hand():
     CO2/yr (0.52 lb/kWh x 250 days); a controller converged at $50/day and 400 kWh/day (2 kg
     CO2/day, 500 kg/yr) saves $84.24/day, 231.4 kWh/day and 36,730 kg CO2/yr; TOU saves $58.36/day,
     as the paper's $45/day (its office) is quoted beside."""
-    from rllib_office.orchestration.report import paper_figures, savings_markdown
+    from rllib_office.orchestration.report.build import paper_figures, savings_markdown
 
     cost = np.r_[np.full(50, 90.0), np.full(10, 50.0)]  # the last 10-day window at $50/day
     figures = group_figures([_trial(cost)], SCENARIO)

@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rllib_office.orchestration.report_tables import Trial, group_figures, mean_curve
+from rllib_office.orchestration.report.tables import Trial, group_figures, mean_curve
 from rllib_office.sim.scenario import load_scenario
 
 SCENARIO = load_scenario("officelearn-2021")

@@ -16,8 +16,8 @@ import pytest
 import yaml
 
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.sweep_config import load_sweep
-from rllib_office.orchestration.tune_files import read_results
+from rllib_office.orchestration.config.sweep import load_sweep
+from rllib_office.orchestration.training.tune_files import read_results
 
 ROOT = Path(__file__).resolve().parents[1]
 SHORT = {"online": {"real_days": 100, "learning_starts_days": 50, "eval_every_days": 50}}
@@ -82,7 +82,7 @@ def test_grid_counts_trials_and_days(tmp_path):
 def smoke_sweep(ray_session, tmp_path_factory) -> Path:
     """The quickstart sweep on smoke budgets: a pretraining, then Online and Offline-Online SAC."""
     from rllib_office.data.generate import generate_dataset
-    from rllib_office.orchestration.sweeps import run_sweep
+    from rllib_office.orchestration.training.sweep import run_sweep
 
     base = tmp_path_factory.mktemp("sweep")
     data = generate_dataset("smoke", base / "data", progress=False)
@@ -114,7 +114,7 @@ def test_smoke_sweep_runs_two_trials_with_their_tables(smoke_sweep):
 
 
 def test_report_of_the_smoke_sweep_equals_the_runs_tables(smoke_sweep):
-    from rllib_office.orchestration.report import build_report
+    from rllib_office.orchestration.report.build import build_report
     from rllib_office.sim.scenario import load_scenario
 
     out = build_report(smoke_sweep)
@@ -191,8 +191,8 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
 def test_exported_tables_regenerate_the_same_report(smoke_sweep, tmp_path):
     """`rllib-office export` keeps what the report reads and no checkpoint; the report of the copy
     is the report of the sweep, to the character."""
-    from rllib_office.orchestration.export import export_tables
-    from rllib_office.orchestration.report import build_report
+    from rllib_office.orchestration.report.build import build_report
+    from rllib_office.orchestration.report.export import export_tables
 
     original = (build_report(smoke_sweep) / "results.md").read_text()
     dest = tmp_path / "kept"

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
-from rllib_office.orchestration.sweep_config import Domain, load_sweep
-from rllib_office.orchestration.sweeps import evenly_spaced, group_label
+from rllib_office.orchestration.config.sweep import Domain, load_sweep
+from rllib_office.orchestration.training.sweep import evenly_spaced, group_label
 
 
 def test_group_labels_keep_the_values_as_they_are():
@@ -76,7 +76,7 @@ def test_num_samples_counts_trials_before_ray(tmp_path):
 
 
 def test_a_sampled_sweep_runs_num_samples_trials_each_with_its_own_draw(ray_session, tmp_path):
-    from rllib_office.orchestration.sweeps import run_sweep
+    from rllib_office.orchestration.training.sweep import run_sweep
 
     out = tmp_path / "exp"
     trials = run_sweep(load_sweep(_sample_sweep(tmp_path, 3)), out, progress=False)
@@ -94,7 +94,7 @@ def test_a_trial_that_died_in_setup_is_reported_and_the_others_written(tmp_path)
     (it raised AttributeError on `result.config.items()` and wrote nothing)."""
     from types import SimpleNamespace
 
-    from rllib_office.orchestration.sweeps import SweepIncomplete, write_trials
+    from rllib_office.orchestration.training.sweep import SweepIncomplete, write_trials
 
     dead = SimpleNamespace(path=str(tmp_path / "SweepTrial_dead"), config=None, error=RuntimeError("setup failed"))
     with pytest.raises(SweepIncomplete, match="SweepTrial_dead: setup failed"):

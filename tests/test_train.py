@@ -16,9 +16,9 @@ import pytest
 import torch
 
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.experiment import load_experiment
-from rllib_office.orchestration.runs import run_experiment
-from rllib_office.orchestration.tune_files import read_results
+from rllib_office.orchestration.config.experiment import load_experiment
+from rllib_office.orchestration.training.train import run_experiment
+from rllib_office.orchestration.training.tune_files import read_results
 from rllib_office.rl.bookkeeping import DAY_COLUMNS
 from rllib_office.sim.env import OfficeEnv
 
@@ -89,8 +89,8 @@ def test_an_interrupted_pretraining_restores_from_its_checkpoint(pretrained):
     """Tune resumes a killed pretraining through Algorithm.restore_from_path, which in RLlib 2.60
     syncs weights to env runners an offline algorithm does not have (it failed so, 'NoneType'
     object has no attribute 'sync_weights'); the suite's SAC restores without them."""
-    from rllib_office.orchestration.algo_config import algorithm_config
-    from rllib_office.orchestration.runs import final_checkpoint
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+    from rllib_office.orchestration.training.train import final_checkpoint
 
     out, summary = pretrained
     exp = load_experiment(EXPERIMENTS / "pretrain_sac_smoke.yaml", {"pretrain": {"dataset": summary_dataset(out)}})
@@ -118,7 +118,7 @@ def test_pretrained_weights_really_arrive(pretrained):
     from ray.rllib.core.columns import Columns
     from ray.rllib.core.rl_module.rl_module import RLModule
 
-    from rllib_office.orchestration.algo_config import algorithm_config
+    from rllib_office.orchestration.training.algo_config import algorithm_config
     from rllib_office.rl.sac import MODULE_COMPONENT
 
     pre_dir, pre = pretrained

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from rllib_office.orchestration.tune_files import read_results, repair_torn_lines
+from rllib_office.orchestration.training.tune_files import read_results, repair_torn_lines
 
 
 def _record(i: int) -> str:

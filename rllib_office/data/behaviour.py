@@ -6,7 +6,7 @@ actions through `Office.evaluate` (the one place rewards are computed), so every
 rewards are the environment's by construction. Behaviours live in a small name -> function
 registry; `random` ships here, and other packages add theirs with `register_behaviour`
 (`sac`, the actions of a SAC run training in the variant, lives in
-`rllib_office.orchestration.sac_behaviour`). Other packages name theirs as entry points of the
+`rllib_office.orchestration.training.sac_behaviour`). Other packages name theirs as entry points of the
 group `rllib_office.behaviours` (a module that calls `register_behaviour` when imported): they
 are imported at the first lookup of a name not yet registered, so this package never imports
 them (the `sac` behaviour needs Ray and the suite's SAC; this module does not).

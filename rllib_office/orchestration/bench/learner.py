@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rllib_office.orchestration.experiment import Experiment, load_experiment
+from rllib_office.orchestration.config.experiment import Experiment, load_experiment
 from rllib_office.paths import CONFIG_DIR
 
 
@@ -98,7 +98,7 @@ def bench_learner(seconds: float = 20.0, dataset: str | None = None, rounds: int
     import torch
 
     from rllib_office.data.generate import generate_dataset
-    from rllib_office.orchestration.algo_config import algorithm_config
+    from rllib_office.orchestration.training.algo_config import algorithm_config
     from rllib_office.ray_setup import init_ray
 
     init_ray()

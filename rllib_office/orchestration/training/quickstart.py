@@ -26,10 +26,10 @@ def run_quickstart(out: Path, num_cpus: int | None = None) -> Path:
     """Runs every step into `out`; returns the report folder."""
     from rllib_office.data.generate import generate_dataset
     from rllib_office.data.locate import dataset_location, has_dataset
-    from rllib_office.orchestration.report import build_report
-    from rllib_office.orchestration.sweep_config import load_sweep
-    from rllib_office.orchestration.sweeps import SWEEP_FILE, run_sweep
-    from rllib_office.orchestration.tables import baselines_table
+    from rllib_office.orchestration.config.sweep import load_sweep
+    from rllib_office.orchestration.report.build import build_report
+    from rllib_office.orchestration.report.terminal import baselines_table
+    from rllib_office.orchestration.training.sweep import SWEEP_FILE, run_sweep
     from rllib_office.ray_setup import init_ray
     from rllib_office.sim.baselines import all_baselines
     from rllib_office.sim.scenario import load_scenario
@@ -71,8 +71,8 @@ def run_quickstart(out: Path, num_cpus: int | None = None) -> Path:
 
 def resumed_text(sweep_dir: Path, trials: int) -> str:
     """What a rerun keeps of an earlier one in `sweep_dir` and what it still runs."""
-    from rllib_office.orchestration.runs import SUMMARY
-    from rllib_office.orchestration.sweeps import TRIAL_FILE
+    from rllib_office.orchestration.training.sweep import TRIAL_FILE
+    from rllib_office.orchestration.training.train import SUMMARY
 
     finished = len(list(sweep_dir.glob(f"*/{TRIAL_FILE}")))
     pretrained = (sweep_dir / "pretrain" / SUMMARY).exists()

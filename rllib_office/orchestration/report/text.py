@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from rllib_office.orchestration.report_tables import Stat, Trial
+from rllib_office.orchestration.report.tables import Stat, Trial
 from rllib_office.sim.kpi import annual_cost_usd
 from rllib_office.sim.scenario import Scenario
 

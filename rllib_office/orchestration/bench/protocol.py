@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rllib_office.orchestration.experiment import Experiment, load_experiment
+from rllib_office.orchestration.config.experiment import Experiment, load_experiment
 from rllib_office.paths import CONFIG_DIR
 
 
@@ -61,7 +61,7 @@ class ProtocolBench:
 
 def _suite_run(exp: Experiment, out: Path) -> tuple[float, float]:
     """Wall (the trial's time_total_s) and CPU seconds of one `train` run of `exp`."""
-    from rllib_office.orchestration.runs import run_experiment
+    from rllib_office.orchestration.training.train import run_experiment
 
     cpu = _TrialCPU()
     cpu.start()

@@ -22,9 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.experiment import Experiment
-from rllib_office.orchestration.sweep_config import ResolvedSweep
-from rllib_office.orchestration.tune_files import RESULT_FILE, read_results
+from rllib_office.orchestration.config.experiment import Experiment
+from rllib_office.orchestration.config.sweep import ResolvedSweep
+from rllib_office.orchestration.training.tune_files import RESULT_FILE, read_results
 from rllib_office.planning.schedule import BlendSchedule
 
 

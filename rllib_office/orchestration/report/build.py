@@ -7,7 +7,7 @@ groups trials by controller and parameters (seeds are the samples), and writes u
     cost_vs_real_days.png      deployed cost (trailing mean), mean ± standard error over seeds
     policy_vs_real_days.png    the deterministic policy's evaluations, mean ± standard error
     cost_first_1000_days.png   the deployed cost over the first 1,000 real days (the cost of learning)
-    results.md                 the figures of `report_tables`, beside the paper's reported ones
+    results.md                 the figures of `report/tables.py`, beside the paper's reported ones
     results.json               the same figures, as numbers, with the scenario, its source,
                                the baselines and the window (`groups`: group -> figures)
 
@@ -27,9 +27,9 @@ import pandas as pd
 import yaml
 
 from rllib_office.errors import ConfigError
-from rllib_office.orchestration.report_tables import COST_AT_DAYS, REGRET_AT_DAYS, Trial, group_figures
-from rllib_office.orchestration.report_text import group_lines, shows_markdown
-from rllib_office.orchestration.sweep_config import Sweep
+from rllib_office.orchestration.config.sweep import Sweep
+from rllib_office.orchestration.report.tables import COST_AT_DAYS, REGRET_AT_DAYS, Trial, group_figures
+from rllib_office.orchestration.report.text import group_lines, shows_markdown
 from rllib_office.paths import CONFIG_DIR
 
 PAPER_FILE = CONFIG_DIR / "paper_reported.yaml"
@@ -52,8 +52,8 @@ COLUMNS = [  # figure key, header, format
 
 def load_trials(exp_dir: Path) -> tuple[list[Trial], Sweep]:
     """Every finished trial of a sweep folder, and the sweep's saved config (sweep.json)."""
-    from rllib_office.orchestration.sweep_trial import SweepConstants
-    from rllib_office.orchestration.sweeps import SWEEP_FILE, TRIAL_FILE
+    from rllib_office.orchestration.training.sweep import SWEEP_FILE, TRIAL_FILE
+    from rllib_office.orchestration.training.trial import SweepConstants
 
     if not (exp_dir / SWEEP_FILE).exists():
         raise ConfigError(f"report: {str(exp_dir)!r} is not a sweep folder (no {SWEEP_FILE}); run `rllib-office sweep`")
@@ -232,7 +232,7 @@ def build_report(exp_dir: Path) -> Path:
 def _office_report(out: Path, trials: list[Trial], sweep: Sweep, scenario: Any, office: str = "") -> tuple[str, dict]:
     """One office's results.md text and results.json object, and its PNGs (named for `office`
     when the sweep ran several)."""
-    from rllib_office.orchestration.report_plot import plot_groups
+    from rllib_office.orchestration.report.plot import plot_groups
     from rllib_office.sim.baselines import all_baselines
 
     base = all_baselines(scenario)

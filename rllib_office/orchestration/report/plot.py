@@ -72,13 +72,13 @@ def plot_groups(
     deployed cost's trailing mean (`curve="deployed"`) or of the policy's evaluations
     (`"policy"`), with a band of ± one standard error; TOU, Flat and the oracle as lines.
     DAgger runs' tables begin with their planning model's data days, billed as TOU, so their
-    curves come shifted right by those days (report_tables). `max_days`: draw the first days only."""
+    curves come shifted right by those days (report/tables.py). `max_days`: draw the first days only."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from rllib_office.orchestration.report_tables import mean_curve
+    from rllib_office.orchestration.report.tables import mean_curve
 
     groups: dict[str, list] = {}
     for t in trials:

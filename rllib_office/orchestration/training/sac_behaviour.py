@@ -28,8 +28,8 @@ class SACBehaviourOptions(BaseModel):
 
 def sac_behaviour(ctx: BehaviourContext) -> np.ndarray:
     """The actions of `ctx.days` real days of a SAC run on the variant, seeded from its stream."""
-    from rllib_office.orchestration.algo_config import algorithm_config
-    from rllib_office.orchestration.experiment import load_experiment
+    from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.training.algo_config import algorithm_config
     from rllib_office.paths import CONFIG_DIR
 
     opts = SACBehaviourOptions.model_validate(ctx.options)

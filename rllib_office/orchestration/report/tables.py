@@ -8,7 +8,7 @@ shifted by construction; planning-model days are counted apart (`planning_days`)
   D, in $/yr; None when the run is shorter;
 - cumulative regret at D days: the sum of (cost - oracle) over the first D real days ($);
   None when the run is shorter;
-- data cost: `scores.data_cost_days` of that series; converged cost: the mean of its last
+- data cost: `scoring.data_cost_days` of that series; converged cost: the mean of its last
   window; regret: converged minus the oracle ($/yr) and the sum of (cost - oracle) ($);
 - kg CO2/yr over the last window; real days = the table's length; simulated days, planning
   days and wall time from the summary.
@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rllib_office.orchestration.scores import data_cost_days
+from rllib_office.orchestration.scoring import data_cost_days
 from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
 from rllib_office.sim.scenario import Scenario
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rllib_office.orchestration.experiment import PLANNING_DATA, Experiment
+from rllib_office.orchestration.config.experiment import PLANNING_DATA, Experiment
 from rllib_office.sim.env import ENV_ID, OfficeEnv
 
 

@@ -19,7 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from rllib_office.config_files import deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
-from rllib_office.orchestration.experiment import Experiment
+from rllib_office.orchestration.config.experiment import Experiment
 from rllib_office.paths import CONFIG_DIR
 
 EXPERIMENT_DIR = CONFIG_DIR / "experiments"

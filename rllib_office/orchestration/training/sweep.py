@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from rllib_office.errors import ConfigError, RunIncomplete
-from rllib_office.orchestration.sweep_config import PRETRAIN_CHECKPOINT, SEED, ResolvedSweep
+from rllib_office.orchestration.config.sweep import PRETRAIN_CHECKPOINT, SEED, ResolvedSweep
 
 SWEEP_FILE, TRIALS_FILE = "sweep.json", "trials.json"
 TRIAL_FILE = "trial.json"  # in each trial folder: its label, group and parameters
@@ -34,8 +34,8 @@ class SweepIncomplete(RunIncomplete):
 
 def _pretrain_checkpoints(resolved: ResolvedSweep, out: Path, num_cpus: int | None) -> tuple[dict[str, str], str]:
     """Train (or reuse) the pretraining; returns {checkpoint name: path} and the final one's name."""
-    from rllib_office.orchestration.experiment import Experiment
-    from rllib_office.orchestration.runs import SUMMARY, final_checkpoint, run_experiment
+    from rllib_office.orchestration.config.experiment import Experiment
+    from rllib_office.orchestration.training.train import SUMMARY, final_checkpoint, run_experiment
 
     p = resolved.sweep.pretrain
     run = Path(p.run).resolve() if p.run else out / "pretrain"
@@ -58,8 +58,8 @@ def make_missing_datasets(resolved: ResolvedSweep, progress: bool = True) -> lis
     says so); a dataset given as a path must exist already (load_sweep checked)."""
     from rllib_office.data.generate import generate_dataset
     from rllib_office.data.locate import dataset_name, has_dataset
-    from rllib_office.orchestration.experiment import Experiment
-    from rllib_office.orchestration.runs import SUMMARY
+    from rllib_office.orchestration.config.experiment import Experiment
+    from rllib_office.orchestration.training.train import SUMMARY
 
     p = resolved.sweep.pretrain
     wanted = [] if p is None or (p.run and (Path(p.run) / SUMMARY).exists()) else [resolved.pretrain]
@@ -108,7 +108,7 @@ def _trial_resources(constants: dict[str, Any]):
     """Per trial: `resources_per_trial` for the Algorithm, one CPU more per remote env runner."""
     from ray.tune import PlacementGroupFactory
 
-    from rllib_office.orchestration.sweep_trial import SweepConstants
+    from rllib_office.orchestration.training.trial import SweepConstants
 
     c = SweepConstants.model_validate(constants)
     r = c.resolved.sweep.resources_per_trial
@@ -122,8 +122,8 @@ def _trial_resources(constants: dict[str, Any]):
 
 def _to_keep(resolved: ResolvedSweep) -> int | None:
     """Checkpoints each trial keeps: the most any of the sweep's experiments asks for."""
-    from rllib_office.orchestration.experiment import Experiment
-    from rllib_office.orchestration.runs import checkpoints_to_keep
+    from rllib_office.orchestration.config.experiment import Experiment
+    from rllib_office.orchestration.training.train import checkpoints_to_keep
 
     keep = [checkpoints_to_keep(Experiment.model_validate(e)) for e in resolved.experiments.values()]
     return None if None in keep else max(keep)
@@ -146,9 +146,9 @@ def run_sweep(
     """Run (or resume) the sweep into `out`; returns the trials' index (trials.json)."""
     from ray import tune
 
-    from rllib_office.orchestration.runs import progress_callback
-    from rllib_office.orchestration.sweep_trial import SweepConstants, SweepTrial
-    from rllib_office.orchestration.tune_files import repair_torn_lines
+    from rllib_office.orchestration.training.train import progress_callback
+    from rllib_office.orchestration.training.trial import SweepConstants, SweepTrial
+    from rllib_office.orchestration.training.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
     from rllib_office.rl.sac import REAL_DAYS
 
@@ -194,8 +194,8 @@ def run_sweep(
 
 def write_trials(constants: Any, grid: Any, out: Path) -> list[dict[str, Any]]:
     """Each finished trial's tables and summary into its folder; the index into trials.json."""
-    from rllib_office.orchestration.runs import finish_run
-    from rllib_office.orchestration.sweep_trial import NODE_ID, NODE_IP
+    from rllib_office.orchestration.training.train import finish_run
+    from rllib_office.orchestration.training.trial import NODE_ID, NODE_IP
     from rllib_office.rl.sac import COUNTS_FILE, SIMULATED_DAYS
 
     index, errors = [], []

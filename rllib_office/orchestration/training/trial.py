@@ -16,8 +16,8 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict
 from ray import tune
 
-from rllib_office.orchestration.experiment import BLACKBOX_KINDS, Experiment
-from rllib_office.orchestration.sweep_config import PRETRAIN_CHECKPOINT, ResolvedSweep
+from rllib_office.orchestration.config.experiment import BLACKBOX_KINDS, Experiment
+from rllib_office.orchestration.config.sweep import PRETRAIN_CHECKPOINT, ResolvedSweep
 
 NODE_ID, NODE_IP = "node_id", "node_ip"
 
@@ -43,8 +43,8 @@ class SweepTrial(tune.Trainable):
     def setup(self, config: dict[str, Any], constants: dict[str, Any]) -> None:
         import ray
 
-        from rllib_office.orchestration.algo_config import algorithm_config
-        from rllib_office.orchestration.runs import final_checkpoint, schedule
+        from rllib_office.orchestration.training.algo_config import algorithm_config
+        from rllib_office.orchestration.training.train import final_checkpoint, schedule
         from rllib_office.ray_setup import quiet_ray
 
         quiet_ray()

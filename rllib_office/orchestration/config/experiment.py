@@ -217,7 +217,7 @@ class Experiment(_Frozen):
                     f"experiment {self.name!r}: pretrain.dataset: {str(path)!r} holds no dataset; make it with `{make}`"
                 )
         if self.init_from is not None:
-            from rllib_office.orchestration.runs import final_checkpoint
+            from rllib_office.orchestration.training.train import final_checkpoint
 
             final_checkpoint(Path(self.init_from), field=f"experiment {self.name!r}: init_from")
 

@@ -6,7 +6,7 @@ Layout of a run folder `DIR` (`rllib-office train CONFIG --out DIR`):
     DIR/tune/NAME/        Ray Tune's experiment folder (trials, checkpoints; `tune ls` reads it)
     DIR/days.parquet      every real day deployed (rllib_office.rl.bookkeeping.DAY_COLUMNS)
     DIR/evals.parquet     every evaluation of the deterministic policy (same columns)
-    DIR/summary.json      the scores (rllib_office.orchestration.scores) and the checkpoints
+    DIR/summary.json      the scores (rllib_office.orchestration.scoring) and the checkpoints
     DIR/planning_model/   DAgger runs: the planning model (rllib_office.planning.model), from the final checkpoint
 """
 
@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from rllib_office.errors import ConfigError, RunIncomplete
-from rllib_office.orchestration.experiment import BLACKBOX_KINDS, Experiment
+from rllib_office.orchestration.config.experiment import BLACKBOX_KINDS, Experiment
 
 SUMMARY = "summary.json"
 
@@ -81,8 +81,8 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     """Train one experiment into `out` (resuming an interrupted run there); returns the summary."""
     from ray import tune
 
-    from rllib_office.orchestration.algo_config import algorithm_config
-    from rllib_office.orchestration.tune_files import repair_torn_lines
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+    from rllib_office.orchestration.training.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
     from rllib_office.rl.sac import OfficeSAC
 
@@ -145,7 +145,7 @@ def _bar_label(exp: Experiment) -> str:
 def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra: dict | None = None) -> dict:
     """Copy the tables of a run's final checkpoint into `out` and write its summary.json there
     (a sweep calls it for each trial's folder)."""
-    from rllib_office.orchestration.scores import summarize
+    from rllib_office.orchestration.scoring import summarize
     from rllib_office.planning.model import METADATA_FILE
     from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, EVALS_FILE, PLANNING_DIR, SIMULATED_DAYS
 

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rllib_office.orchestration.experiment import PLANNING_DATA, Experiment
+from rllib_office.orchestration.config.experiment import PLANNING_DATA, Experiment
 from rllib_office.sim.baselines import all_baselines
 from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
 from rllib_office.sim.scenario import Scenario, load_scenario

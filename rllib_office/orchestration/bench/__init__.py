@@ -1,0 +1,1 @@
+"""Benchmarks (`rllib-office bench ...`): figures printed, never timed tests."""

@@ -1,0 +1,1 @@
+"""A Ray cluster: `rllib-office submit` as a Ray job."""

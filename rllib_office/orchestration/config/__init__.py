@@ -1,0 +1,1 @@
+"""The experiment and sweep configs: validated once at the edge, before Ray starts."""

@@ -1,0 +1,1 @@
+"""Finished runs to figures and tables: `rllib-office report` and `export`."""

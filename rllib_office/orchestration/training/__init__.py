@@ -1,0 +1,1 @@
+"""Configs to Ray Tune runs: `train` (one trial) and `sweep` (many), their folders and tables."""
