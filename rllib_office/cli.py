@@ -141,9 +141,9 @@ def dataset_inspect(
     as_json: bool = typer.Option(False, "--json", help="Print a JSON object instead of a table."),
 ) -> None:
     """Counts, spaces, provenance, and reward statistics per response type."""
-    from rllib_office.data.summary import summarize, summary_text
+    from rllib_office.data.summary import dataset_summary, summary_text
 
-    summary = summarize(path)
+    summary = dataset_summary(path)
     typer.echo(json.dumps(summary, indent=2) if as_json else summary_text(summary), nl=as_json)
 
 

@@ -18,7 +18,7 @@ from rllib_office.data.config import load_dataset_config
 from rllib_office.data.generate import generate_dataset
 from rllib_office.data.metadata import read_metadata
 from rllib_office.data.schema import ACTIONS, DAY, RESPONSE, REWARDS, VARIANT, arrow_schema
-from rllib_office.data.summary import summarize
+from rllib_office.data.summary import dataset_summary
 from rllib_office.data.validate import validate_dataset
 from rllib_office.errors import ConfigError
 
@@ -108,7 +108,7 @@ def test_validate_passes_and_recomputes_every_row(smoke):
 
 
 def test_inspect_counts_and_rewards_per_response(smoke):
-    s = summarize(smoke)
+    s = dataset_summary(smoke)
     assert {r: e["transitions"] for r, e in s["per_response"].items()} == SMOKE.counts_per_response()
     rewards = read_all(smoke).column(REWARDS).to_numpy()
     lin = s["per_response"]["linear_2021"]["reward"]

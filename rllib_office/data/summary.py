@@ -17,7 +17,7 @@ from rllib_office.data.reading import read_table
 from rllib_office.data.schema import RESPONSE, REWARDS, arrow_schema
 
 
-def summarize(path: str | Path) -> dict[str, Any]:
+def dataset_summary(path: str | Path) -> dict[str, Any]:
     """Counts, spaces, behaviour, provenance, and per response: rewards and parameter ranges."""
     path = Path(path)
     meta = read_metadata(path)

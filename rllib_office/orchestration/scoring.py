@@ -22,11 +22,17 @@ from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
 from rllib_office.sim.scenario import Scenario, load_scenario
 
 
+def trailing_mean(cost: np.ndarray, window: int) -> np.ndarray:
+    """The trailing mean of a daily series over `window` days (fewer at the start): the one
+    smoothing every score, table and curve of the suite uses."""
+    return pd.Series(np.asarray(cost, float)).rolling(window, min_periods=1).mean().to_numpy()
+
+
 def data_cost_days(cost: np.ndarray, tou_usd_per_day: float, window: int) -> int | None:
     """Real days until the trailing mean cost falls below TOU and stays there; None if never."""
     if len(cost) == 0:
         return None
-    trailing = pd.Series(cost).rolling(window, min_periods=1).mean().to_numpy()
+    trailing = trailing_mean(cost, window)
     above = np.flatnonzero(trailing >= tou_usd_per_day)
     if len(above) == 0:
         return 0
@@ -58,7 +64,7 @@ def data_days_account(exp: Experiment, scenario: Scenario, tou_usd_per_day: floa
     }
 
 
-def summarize(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_s: float) -> dict[str, Any]:
+def run_summary(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_s: float) -> dict[str, Any]:
     """The summary.json of a finished run."""
     scenario = load_scenario(exp.scenario, **exp.scenario_overrides)
     base = all_baselines(scenario)
@@ -91,7 +97,7 @@ def summarize(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_
     if "best_fixed" in base:
         out["best_fixed_usd_per_day"] = base["best_fixed"].usd_per_day
     if len(cost):
-        trailing = pd.Series(cost).rolling(w, min_periods=1).mean()
+        trailing = trailing_mean(cost, w)
         final = float(cost[-w:].mean())
         out.update(
             {

@@ -40,7 +40,6 @@ ResponseName = Literal[
     "threshold_exp_2021",
     "curtail_shift_2021",
 ]
-RESPONSE_NAMES: tuple[str, ...] = ResponseName.__args__  # type: ignore[attr-defined]
 ObservationPart = Literal["price", "prev_demand", "round_day"]
 RewardName = Literal["log_cost_regularized", "log_cost", "neg_cost"]
 
@@ -304,10 +303,6 @@ class Scenario(_Frozen):
     @property
     def kg_co2_per_kwh(self) -> float:
         return self.carbon_lb_per_kwh * LB_TO_KG
-
-    @property
-    def social_game_usd_per_day(self) -> float:
-        return self.social_game_usd_per_year / self.business_days_per_year
 
 
 LB_TO_KG = 0.45359237  # exact, by the international avoirdupois pound

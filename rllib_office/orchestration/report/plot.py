@@ -7,45 +7,9 @@ with the Social Game included; TOU, Flat and the oracle as horizontal lines.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
-import pandas as pd
-
-from rllib_office.sim.baselines import all_baselines
 from rllib_office.sim.kpi import annual_cost_usd
-from rllib_office.sim.scenario import load_scenario
-
-
-def plot_runs(run_dirs: dict[str, Path], out_png: Path, title: str = "Annual cost against real days") -> Path:
-    """One figure of the runs (label -> run folder), all on the same scenario."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    summaries = {label: json.loads((d / "summary.json").read_text()) for label, d in run_dirs.items()}
-    first = next(iter(summaries.values()))
-    exp = json.loads((next(iter(run_dirs.values())) / "experiment.json").read_text())
-    scenario = load_scenario(exp["scenario"], **exp["scenario_overrides"])
-    base = all_baselines(scenario)
-    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=120)
-    for i, (label, d) in enumerate(run_dirs.items()):
-        color = f"C{i}"
-        days = pd.read_parquet(d / "days.parquet")
-        evals = pd.read_parquet(d / "evals.parquet")
-        w = summaries[label]["window_days"]
-        if len(days):
-            trailing = days["cost_usd"].rolling(w, min_periods=1).mean()
-            ax.plot(
-                days["day"], annual_cost_usd(trailing, scenario), color=color, label=f"{label}: deployed ({w}-day mean)"
-            )
-        if len(evals):
-            ax.plot(evals["day"], annual_cost_usd(evals["cost_usd"], scenario), "o", ms=3, color=color, alpha=0.7,
-                    label=f"{label}: deterministic policy")  # fmt: skip
-    ax.set_xlabel("real days")
-    ax.set_title(f"{title}\nscenario {scenario.name} (source: {first['source']})", fontsize=10)
-    return _finish(fig, ax, base, out_png)
 
 
 def _finish(fig, ax, baselines: dict, out_png: Path) -> Path:

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rllib_office.orchestration.scoring import data_cost_days
+from rllib_office.orchestration.scoring import data_cost_days, trailing_mean
 from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
 from rllib_office.sim.scenario import Scenario
 
@@ -53,7 +53,7 @@ def trial_figures(t: Trial, scenario: Scenario) -> dict[str, float | None]:
     w = int(t.summary["window_days"])
     cost = t.deployed_cost()
     oracle_day = float(t.summary["oracle_usd_per_day"])
-    trailing = pd.Series(cost).rolling(w, min_periods=1).mean().to_numpy()
+    trailing = trailing_mean(cost, w)
     out: dict[str, float | None] = {}
     for d in COST_AT_DAYS:
         out[f"usd_per_year_at_{d}"] = float(annual_cost_usd(trailing[d - 1], scenario)) if len(cost) >= d else None
@@ -122,8 +122,7 @@ def mean_curve(trials: list[Trial], column: str = "deployed") -> pd.DataFrame:
         if column == "deployed":
             w = int(t.summary["window_days"])
             cost = t.deployed_cost()
-            trailing = pd.Series(cost).rolling(w, min_periods=1).mean().to_numpy()
-            s = pd.Series(trailing, index=np.arange(1, len(cost) + 1))
+            s = pd.Series(trailing_mean(cost, w), index=np.arange(1, len(cost) + 1))
         else:
             s = pd.Series(t.evals["cost_usd"].to_numpy(float), index=t.evals["day"].to_numpy())
             s = s[~s.index.duplicated(keep="last")]

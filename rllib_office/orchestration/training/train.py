@@ -145,14 +145,14 @@ def _bar_label(exp: Experiment) -> str:
 def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra: dict | None = None) -> dict:
     """Copy the tables of a run's final checkpoint into `out` and write its summary.json there
     (a sweep calls it for each trial's folder)."""
-    from rllib_office.orchestration.scoring import summarize
+    from rllib_office.orchestration.scoring import run_summary
     from rllib_office.planning.model import METADATA_FILE
     from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, EVALS_FILE, PLANNING_DIR, SIMULATED_DAYS
 
     for name in (DAYS_FILE, EVALS_FILE):
         shutil.copyfile(ckpt / name, out / name)
     counts = json.loads((ckpt / COUNTS_FILE).read_text())
-    summary = summarize(exp, out, counts, wall_time_s=wall_time_s)
+    summary = run_summary(exp, out, counts, wall_time_s=wall_time_s)
     summary.update({"checkpoint": str(ckpt), **(extra or {})})
     if (ckpt / PLANNING_DIR).exists():  # DAgger: its planning model, and how well it predicts
         shutil.copytree(ckpt / PLANNING_DIR, out / PLANNING_DIR, dirs_exist_ok=True)
