@@ -63,8 +63,10 @@ def saved_trials(experiment: Path) -> list[dict]:
 
 
 def restorable(trial: dict, checkpoint_every: int) -> bool:
-    """A running trial whose saved state has seen the result that carried its first checkpoint."""
-    return trial["status"] == "RUNNING" and trial["iteration"] >= checkpoint_every
+    """A running trial whose saved state has seen the result of its second checkpoint's iteration.
+    Tune registers a checkpoint after the result it comes with (the save is scheduled on that
+    result), so a state that has only seen the first checkpoint's result may not hold it yet."""
+    return trial["status"] == "RUNNING" and trial["iteration"] >= 2 * checkpoint_every
 
 
 def kill_once_restorable(

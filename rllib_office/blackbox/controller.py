@@ -1,8 +1,8 @@
 """A black-box controller's run: real days deployed on the target office, tables, checkpoints.
 
 `BlackBoxController` has the part of an RLlib Algorithm the suite uses (`train`,
-`save_checkpoint`, `load_checkpoint`, `stop`), so a sweep's `SweepTrial` holds it as it holds
-SAC; `BlackBoxTrainable` is the same controller as a Tune Trainable for `rllib-office train`.
+`save_checkpoint`, `load_checkpoint`, `stop`), so the suite's Tune trial
+(orchestration/training/trial.py) holds it as it holds SAC, in `train` and in sweeps alike.
 Each day is billed by `OfficeEnv.step` (hence `Office.evaluate`, the one place money is
 computed) and logged with `bookkeeping.day_row`, so days.parquet and evals.parquet have SAC's
 columns; the evaluation deploys the incumbent on a private copy of the office.
@@ -17,7 +17,6 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from ray import tune
 
 from rllib_office.blackbox.options import BlackBoxRun
 from rllib_office.blackbox.search import DaySearch
@@ -137,22 +136,3 @@ class BlackBoxController:
     def stop(self) -> None:
         self.env.close()
         self.eval_env.close()
-
-
-class BlackBoxTrainable(tune.Trainable):
-    """`rllib-office train`'s Tune trial of a black-box experiment (config: {"run": BlackBoxRun as a dict})."""
-
-    def setup(self, config: dict[str, Any]) -> None:
-        self.controller = BlackBoxController(BlackBoxRun.model_validate(config["run"]))
-
-    def step(self) -> dict[str, Any]:
-        return self.controller.train()
-
-    def save_checkpoint(self, checkpoint_dir: str) -> None:
-        self.controller.save_checkpoint(checkpoint_dir)
-
-    def load_checkpoint(self, checkpoint_dir: str) -> None:
-        self.controller.load_checkpoint(checkpoint_dir)
-
-    def cleanup(self) -> None:
-        self.controller.stop()

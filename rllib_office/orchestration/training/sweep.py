@@ -105,19 +105,12 @@ def param_space(resolved: ResolvedSweep, checkpoint_names: list[str]) -> dict[st
 
 
 def _trial_resources(constants: dict[str, Any]):
-    """Per trial: `resources_per_trial` for the Algorithm, one CPU more per remote env runner."""
-    from ray.tune import PlacementGroupFactory
-
-    from rllib_office.orchestration.training.trial import SweepConstants
+    """Per trial: `resources_per_trial` for the controller, one CPU more per remote env runner."""
+    from rllib_office.orchestration.training.trial import SweepConstants, trial_resources
 
     c = SweepConstants.model_validate(constants)
     r = c.resolved.sweep.resources_per_trial
-
-    def resources(config: dict[str, Any]) -> PlacementGroupFactory:
-        runners = c.trial_experiment(config).num_env_runners
-        return PlacementGroupFactory([{"CPU": r.cpu, "GPU": r.gpu}] + [{"CPU": 1.0}] * runners)
-
-    return resources
+    return lambda config: trial_resources(c.trial_experiment(config), r.cpu, r.gpu)
 
 
 def _to_keep(resolved: ResolvedSweep) -> int | None:

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from rllib_office.errors import ConfigError, RunIncomplete
-from rllib_office.orchestration.config.experiment import BLACKBOX_KINDS, Experiment
+from rllib_office.orchestration.config.experiment import Experiment
 
 SUMMARY = "summary.json"
 
@@ -81,10 +81,9 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     """Train one experiment into `out` (resuming an interrupted run there); returns the summary."""
     from ray import tune
 
-    from rllib_office.orchestration.training.algo_config import algorithm_config
+    from rllib_office.orchestration.training.trial import TrainTrial, trial_resources
     from rllib_office.orchestration.training.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
-    from rllib_office.rl.sac import OfficeSAC
 
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -92,26 +91,22 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     if saved.exists() and json.loads(saved.read_text()) != exp.model_dump(mode="json"):
         raise ConfigError(f"--out: {out} holds a run of another config; choose another folder")
     saved.write_text(json.dumps(exp.model_dump(mode="json"), indent=2))
+    if exp.init_from:  # a missing or unfinished init_from fails here, in one line, before Ray starts
+        final_checkpoint(Path(exp.init_from), "init_from")
 
-    init = str(final_checkpoint(Path(exp.init_from), "init_from")) if exp.init_from else None
-    if exp.kind in BLACKBOX_KINDS:  # an Optuna sampler as the controller (rllib_office.blackbox)
-        from rllib_office.blackbox.controller import BlackBoxTrainable
-
-        trainable, config = BlackBoxTrainable, {"run": exp.blackbox_run().model_dump(mode="json")}
-    else:
-        trainable, config = OfficeSAC, algorithm_config(exp, init_weights=init)
+    # The trial stops itself at the schedule's end and asks for its checkpoints (as a sweep's do).
+    trainable = tune.with_resources(
+        tune.with_parameters(TrainTrial, experiment=exp.model_dump(mode="json")), trial_resources(exp)
+    )
     s = schedule(exp)
-    stop, total, key, unit, every = {s.key: s.stop_at}, s.total, s.progress_key, s.unit, s.checkpoint_every
+    total, key, unit = s.total, s.progress_key, s.unit
 
     init_ray(num_cpus=num_cpus)
     storage = out / "tune"
     run_config = tune.RunConfig(
         name=exp.name,
         storage_path=str(storage),
-        stop=stop,
-        checkpoint_config=tune.CheckpointConfig(
-            checkpoint_frequency=every, checkpoint_at_end=True, num_to_keep=checkpoints_to_keep(exp)
-        ),
+        checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=checkpoints_to_keep(exp)),
         failure_config=tune.FailureConfig(max_failures=0),
         verbose=0,
         callbacks=[progress_callback(total, unit, key, _bar_label(exp))] if progress else [],
@@ -120,9 +115,9 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     path = storage / exp.name
     if tune.Tuner.can_restore(path):
         repair_torn_lines(path)  # a SIGKILL can tear the last result line; Tune would append to it
-        tuner = tune.Tuner.restore(str(path), trainable=trainable, resume_errored=True, param_space=config)
+        tuner = tune.Tuner.restore(str(path), trainable=trainable, resume_errored=True)
     else:
-        tuner = tune.Tuner(trainable, param_space=config, run_config=run_config)
+        tuner = tune.Tuner(trainable, run_config=run_config)
     results = tuner.fit()
     result = results[0]
     if result.error:

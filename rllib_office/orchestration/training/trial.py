@@ -1,11 +1,14 @@
-"""One trial of a sweep: a Tune Trainable that holds the experiment's RLlib Algorithm.
+"""The suite's one Tune Trainable: a trial that holds an experiment's controller (an RLlib
+Algorithm, or a black-box controller) and trains it one iteration per step until its schedule ends.
 
-Tune's param space of a sweep is small (the experiment's name, the grid's values), so trial
-folders and `tune ls` stay readable; the trial builds its Experiment from them and the sweep's
-constant part (`SweepConstants`, passed with `tune.with_parameters`). Holding the Algorithm,
-rather than being it, lets one Tune experiment mix algorithms (SAC, the DAgger variants) and
-stop each trial by its own schedule.
-Checkpoints are the Algorithm's own, so they carry the day and evaluation tables.
+`rllib-office train` runs one `TrainTrial` (the validated experiment passed with
+`tune.with_parameters`); a sweep runs many `SweepTrial`s, whose Tune param space is small (the
+experiment's name, the grid's values) so trial folders and `tune ls` stay readable, each
+building its Experiment from that and the sweep's constant part (`SweepConstants`). Both stop,
+checkpoint and report the same way, so a `train` run and a sweep's trial have the same files.
+Holding the controller, rather than being it, lets one Tune experiment mix algorithms (SAC, the
+DAgger variants, Optuna samplers) and stop each trial by its own schedule. Checkpoints are the
+controller's own, so they carry the day and evaluation tables.
 """
 
 from __future__ import annotations
@@ -37,10 +40,15 @@ class SweepConstants(BaseModel):
         return self.resolved.trial_experiment(config, self.checkpoints[name] if name else None)
 
 
-class SweepTrial(tune.Trainable):
-    """Trains the trial's experiment one Algorithm iteration per step until its schedule ends."""
+def trial_resources(exp: Experiment, cpu: float = 1.0, gpu: float = 0.0) -> tune.PlacementGroupFactory:
+    """A trial's bundles: `cpu`/`gpu` for the controller, one CPU more per remote env runner."""
+    return tune.PlacementGroupFactory([{"CPU": cpu, "GPU": gpu}] + [{"CPU": 1.0}] * exp.num_env_runners)
 
-    def setup(self, config: dict[str, Any], constants: dict[str, Any]) -> None:
+
+class ExperimentTrial(tune.Trainable):
+    """Trains one experiment's controller, one iteration per step, until its schedule ends."""
+
+    def start(self, exp: Experiment) -> None:
         import ray
 
         from rllib_office.orchestration.training.algo_config import algorithm_config
@@ -48,15 +56,15 @@ class SweepTrial(tune.Trainable):
         from rllib_office.ray_setup import quiet_ray
 
         quiet_ray()
-        self.exp = SweepConstants.model_validate(constants).trial_experiment(config)
-        init = str(final_checkpoint(Path(self.exp.init_from), "init_from")) if self.exp.init_from else None
-        if self.exp.kind in BLACKBOX_KINDS:  # holds the black-box controller as it holds SAC
+        self.exp = exp
+        init = str(final_checkpoint(Path(exp.init_from), "init_from")) if exp.init_from else None
+        if exp.kind in BLACKBOX_KINDS:  # holds the black-box controller as it holds SAC
             from rllib_office.blackbox.controller import BlackBoxController
 
-            self.algo = BlackBoxController(self.exp.blackbox_run())
+            self.algo = BlackBoxController(exp.blackbox_run())
         else:
-            self.algo = algorithm_config(self.exp, init_weights=init).build_algo()
-        self.schedule = schedule(self.exp)
+            self.algo = algorithm_config(exp, init_weights=init).build_algo()
+        self.schedule = schedule(exp)
         node_id = ray.get_runtime_context().get_node_id()  # the node's address as the cluster knows it
         ip = next((n["NodeManagerAddress"] for n in ray.nodes() if n["NodeID"] == node_id), None)
         self.node = {NODE_ID: node_id, NODE_IP: ip}
@@ -81,3 +89,17 @@ class SweepTrial(tune.Trainable):
 
     def cleanup(self) -> None:
         self.algo.stop()
+
+
+class TrainTrial(ExperimentTrial):
+    """`rllib-office train`: the one trial of a run folder (`experiment`: the Experiment as JSON)."""
+
+    def setup(self, config: dict[str, Any], experiment: dict[str, Any]) -> None:
+        self.start(Experiment.model_validate(experiment))
+
+
+class SweepTrial(ExperimentTrial):
+    """A sweep's trial: its Experiment from Tune's config and the sweep's constants."""
+
+    def setup(self, config: dict[str, Any], constants: dict[str, Any]) -> None:
+        self.start(SweepConstants.model_validate(constants).trial_experiment(config))
