@@ -20,10 +20,11 @@ class SACBehaviourOptions(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    experiment: str = Field("online_sac.yaml", description="experiment YAML in tune_configs/experiments/")
-    updates_per_day: float = Field(1.0, ge=0)
-    learning_starts_days: int = Field(100, ge=0)
-    days_per_iteration: int = Field(10, ge=1)
+    # The protocol's fields default to the experiment YAML's own (one home for each default).
+    experiment: str = Field(description="experiment YAML in tune_configs/experiments/ (its SAC protocol)")
+    updates_per_day: float | None = Field(None, ge=0, description="default: the experiment's")
+    learning_starts_days: int | None = Field(None, ge=0, description="default: the experiment's")
+    days_per_iteration: int | None = Field(None, ge=1, description="default: the experiment's")
 
 
 def sac_behaviour(ctx: BehaviourContext) -> np.ndarray:
@@ -33,20 +34,11 @@ def sac_behaviour(ctx: BehaviourContext) -> np.ndarray:
     from rllib_office.paths import CONFIG_DIR
 
     opts = SACBehaviourOptions.model_validate(ctx.options)
-    per_iter = opts.days_per_iteration
-    exp = load_experiment(
-        CONFIG_DIR / "experiments" / opts.experiment,
-        {
-            "seed": int(ctx.rng.integers(2**31 - 1)),
-            "online": {
-                "real_days": per_iter * -(-ctx.days // per_iter),
-                "days_per_iteration": per_iter,
-                "updates_per_day": opts.updates_per_day,
-                "learning_starts_days": opts.learning_starts_days,
-                "eval_every_days": max(ctx.days, 1),
-            },
-        },
-    )
+    path = CONFIG_DIR / "experiments" / opts.experiment
+    given = opts.model_dump(exclude={"experiment"}, exclude_none=True)
+    per_iter = given.get("days_per_iteration") or load_experiment(path).online.days_per_iteration
+    online = {**given, "real_days": per_iter * -(-ctx.days // per_iter), "eval_every_days": max(ctx.days, 1)}
+    exp = load_experiment(path, {"seed": int(ctx.rng.integers(2**31 - 1)), "online": online})
     config = algorithm_config(exp).environment(env_config={"scenario": ctx.env.scenario})
     algo = config.build_algo()
     try:
