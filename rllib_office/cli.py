@@ -169,7 +169,7 @@ def dataset_validate(
 @app.command()
 @user_errors
 def train(
-    config: Path = typer.Argument(..., help="An experiment YAML (tune_configs/experiments/)."),
+    config: str = typer.Argument(..., help="An experiment: a name in tune_configs/experiments/ or a YAML path."),
     out: Path = typer.Option(..., "--out", "-o", help="Run folder; an interrupted run there resumes."),
     set_: list[str] = typer.Option([], "--set", help="Override a field: --set online.real_days=400"),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),

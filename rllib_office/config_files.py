@@ -15,6 +15,40 @@ import yaml
 
 from rllib_office.errors import ConfigError
 
+YAML_SUFFIXES = (".yaml", ".yml")
+
+
+def config_path(name: str | Path, folder: Path, kind: str, noun: str = "name", base: Path | None = None) -> Path:
+    """The one rule by which every kind of config is found: a name ending in .yaml/.yml is a
+    file (relative to `base` when given, else to the working directory); anything else is a
+    shipped config in `folder`. A missing file or an unknown name fails in one line that says
+    which exist."""
+    path = Path(name)
+    if path.suffix in YAML_SUFFIXES:
+        path = base / path if base is not None and not path.is_absolute() else path
+        if not path.exists():
+            raise ConfigError(f"{kind}: file {str(path)!r} does not exist")
+        return path.resolve()
+    shipped = folder / f"{name}.yaml"
+    if not shipped.exists():
+        available = ", ".join(sorted(p.stem for p in folder.glob("*.yaml")))
+        missing = f"{shipped.name} does not exist"
+        raise ConfigError(f"{kind}: unknown {noun} {str(name)!r} ({missing}); available: {available}")
+    return shipped
+
+
+def nested(dotted: dict[str, Any]) -> dict[str, Any]:
+    """`{"sac.actor_lr": 1e-4}` -> `{"sac": {"actor_lr": 1e-4}}`: the one dotted-key rule of
+    `--set`, sweep grids and sampled dimensions."""
+    out: dict[str, Any] = {}
+    for key, value in dotted.items():
+        node = out
+        parts = key.strip().split(".")
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+        node[parts[-1]] = value
+    return out
+
 
 def deep_merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
     """`top` over `base`, merging nested mappings key by key."""
@@ -48,14 +82,10 @@ def read_config(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict[str, Any
 
 def parse_sets(items: list[str]) -> dict[str, Any]:
     """`["a.b=1", "c=[1, 2]"]` -> a nested mapping; values are parsed as YAML."""
-    out: dict[str, Any] = {}
+    dotted: dict[str, Any] = {}
     for item in items:
         if "=" not in item:
             raise ConfigError(f"--set: expected KEY=VALUE (got {item!r})")
         key, raw = item.split("=", 1)
-        node = out
-        parts = key.strip().split(".")
-        for part in parts[:-1]:
-            node = node.setdefault(part, {})
-        node[parts[-1]] = yaml.safe_load(raw)
-    return out
+        dotted[key] = yaml.safe_load(raw)
+    return nested(dotted)

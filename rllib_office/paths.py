@@ -8,6 +8,9 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 CONFIG_DIR = PACKAGE_DIR.parent / "tune_configs"
 SCENARIO_DIR = CONFIG_DIR / "scenarios"
 DATASET_CONFIG_DIR = CONFIG_DIR / "datasets"
+EXPERIMENT_DIR = CONFIG_DIR / "experiments"
+SWEEP_DIR = CONFIG_DIR / "sweeps"
+PLANNING_CONFIG_DIR = CONFIG_DIR / "planning"
 DATASET_DIR = PACKAGE_DIR.parent / "offline_data"  # generated datasets (git-ignored)
 
 

@@ -56,7 +56,7 @@ def test_invalid_sweep_fails_in_one_line_naming_the_field(tmp_path, fields, name
     msg = str(exc.value)
     assert named in msg and "\n" not in msg, msg
     if named == "experiments[1]":
-        assert "no_such_experiment.yaml" in msg and "missing" in msg
+        assert "no_such_experiment.yaml" in msg and "does not exist" in msg
 
 
 def test_invalid_sweep_on_the_command_line_exits_2_before_ray(tmp_path):

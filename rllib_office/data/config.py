@@ -21,7 +21,7 @@ from pydantic import (
     model_validator,
 )
 
-from rllib_office.config_files import read_config
+from rllib_office.config_files import config_path, read_config
 from rllib_office.data.behaviour import check_options, get_behaviour
 from rllib_office.data.schema import Format
 from rllib_office.errors import ConfigError, validated
@@ -174,14 +174,7 @@ def load_dataset_config(config: str | Path | DatasetConfig, **overrides: Any) ->
     if isinstance(config, DatasetConfig):
         data, source = config.model_dump(), f"dataset config {config.id!r}"
     else:
-        path = Path(config)
-        if path.suffix not in (".yaml", ".yml"):
-            path = DATASET_CONFIG_DIR / f"{config}.yaml"
-            if not path.exists():
-                shipped = ", ".join(sorted(p.stem for p in DATASET_CONFIG_DIR.glob("*.yaml")))
-                raise ConfigError(f"dataset config: unknown name {str(config)!r}; available: {shipped}")
-        elif not path.exists():
-            raise ConfigError(f"dataset config: file {str(path)!r} does not exist")
+        path = config_path(config, DATASET_CONFIG_DIR, "dataset config")
         data = read_config(path)
         source = f"dataset config {str(path)!r}"
     unknown = set(overrides) - set(DatasetConfig.model_fields)

@@ -7,11 +7,9 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from rllib_office.config_files import deep_merge, read_config
+from rllib_office.config_files import config_path, deep_merge, read_config
 from rllib_office.errors import validated
-from rllib_office.paths import CONFIG_DIR
-
-PLANNING_CONFIG_DIR = CONFIG_DIR / "planning"
+from rllib_office.paths import PLANNING_CONFIG_DIR
 
 
 class PlanningModelConfig(BaseModel):
@@ -47,16 +45,8 @@ class PlanningModelConfig(BaseModel):
         return self.data_days - self.heldout_days
 
 
-def config_path(name: str | Path) -> Path:
-    """A shipped config name (`planning_model`) or a YAML path."""
-    path = Path(name)
-    if path.suffix in (".yaml", ".yml"):
-        return path
-    return PLANNING_CONFIG_DIR / f"{name}.yaml"
-
-
 def load_planning_config(name: str | Path, overrides: dict[str, Any] | None = None) -> PlanningModelConfig:
     """A validated config from a name or path (with `extends:`) and overrides; one-line errors."""
-    path = config_path(name)
+    path = config_path(name, PLANNING_CONFIG_DIR, "planning model")
     data = deep_merge(read_config(path), overrides or {})
     return validated(PlanningModelConfig, data, f"planning model {path.stem!r}")

@@ -24,7 +24,7 @@ from pydantic import (
     model_validator,
 )
 
-from rllib_office.config_files import deep_merge, read_config
+from rllib_office.config_files import config_path, deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.paths import SCENARIO_DIR
 
@@ -341,15 +341,7 @@ def load_scenario(scenario: str | Path | Scenario = "paper", **overrides: Any) -
         data = scenario.model_dump()
         source = f"scenario {scenario.name!r}"
     else:
-        path = Path(scenario)
-        if path.suffix not in (".yaml", ".yml"):
-            path = SCENARIO_DIR / f"{scenario}.yaml"
-            if not path.exists():
-                raise ConfigError(
-                    f"scenario: unknown scenario {str(scenario)!r}; available: {', '.join(available_scenarios())}"
-                )
-        elif not path.exists():
-            raise ConfigError(f"scenario: file {str(path)!r} does not exist")
+        path = config_path(scenario, SCENARIO_DIR, "scenario", noun="scenario")
         data = read_config(path)
         source = f"scenario {data.get('name', path.stem)!r}"
     _apply_overrides(data, overrides, source)

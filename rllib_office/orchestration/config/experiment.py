@@ -13,8 +13,9 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from rllib_office.blackbox.options import BlackBoxRun, BlackBoxSchedule, CmaEsOptions, GPOptions, TPEOptions
-from rllib_office.config_files import deep_merge, read_config
+from rllib_office.config_files import config_path, deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
+from rllib_office.paths import EXPERIMENT_DIR
 from rllib_office.sim.scenario import load_scenario
 
 if TYPE_CHECKING:
@@ -223,8 +224,9 @@ class Experiment(_Frozen):
 
 
 def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> Experiment:
-    """A validated Experiment from a YAML file (with `extends:`) and `--set` overrides."""
-    data = read_config(path)
+    """A validated Experiment from a shipped name (`online_sac`) or a YAML file (with `extends:`)
+    and `--set` overrides."""
+    data = read_config(config_path(path, EXPERIMENT_DIR, "experiment"))
     if overrides:
         data = deep_merge(data, overrides)
     source = f"experiment {data.get('name', Path(path).stem)!r}"

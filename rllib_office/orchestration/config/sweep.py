@@ -17,13 +17,11 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from rllib_office.config_files import deep_merge, read_config
+from rllib_office.config_files import config_path, deep_merge, nested, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.orchestration.config.experiment import Experiment
-from rllib_office.paths import CONFIG_DIR
+from rllib_office.paths import EXPERIMENT_DIR, SWEEP_DIR
 
-EXPERIMENT_DIR = CONFIG_DIR / "experiments"
-SWEEP_DIR = CONFIG_DIR / "sweeps"
 SEED = "seed"
 PRETRAIN_CHECKPOINT = "pretrain_checkpoint"  # the trial parameter naming the checkpoint fine-tuned
 
@@ -139,25 +137,6 @@ class Sweep(_Frozen):
         return [ExperimentRef(config=e) if isinstance(e, str) else e for e in self.experiments]
 
 
-def nested(dotted: dict[str, Any]) -> dict[str, Any]:
-    """`{"sac.actor_lr": 1e-4}` -> `{"sac": {"actor_lr": 1e-4}}`."""
-    out: dict[str, Any] = {}
-    for key, value in dotted.items():
-        node = out
-        parts = key.split(".")
-        for part in parts[:-1]:
-            node = node.setdefault(part, {})
-        node[parts[-1]] = value
-    return out
-
-
-def experiment_path(config: str, base: Path = EXPERIMENT_DIR) -> Path:
-    """A name (`online_sac`) in tune_configs/experiments/, or a YAML path (relative to `base`)."""
-    if config.endswith((".yaml", ".yml")):
-        return (base / config).resolve()
-    return EXPERIMENT_DIR / f"{config}.yaml"
-
-
 class ResolvedSweep(BaseModel):
     """A validated sweep with its experiments read: what `run_sweep` needs, as plain data."""
 
@@ -188,9 +167,7 @@ def _validate(source: str, where: str, data: dict[str, Any]) -> Experiment:
 
 def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> ResolvedSweep:
     """A validated sweep from a YAML (a name in tune_configs/sweeps/ or a path) and overrides."""
-    path = Path(path)
-    if not path.suffix and not path.exists():
-        path = SWEEP_DIR / f"{path}.yaml"
+    path = config_path(path, SWEEP_DIR, "sweep")
     data = read_config(path)
     if overrides:
         data = deep_merge(data, overrides)
@@ -201,9 +178,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
     labels: dict[str, str] = {}
     needs_init: dict[str, bool] = {}
     for i, ref in enumerate(sweep.refs()):
-        file = experiment_path(ref.config, path.parent)
-        if not file.exists():
-            raise ConfigError(f"{source}: experiments[{i}]: experiment config {ref.config!r}: {str(file)!r} is missing")
+        file = config_path(ref.config, EXPERIMENT_DIR, f"{source}: experiments[{i}]", "experiment", path.parent)
         exp_data = deep_merge(deep_merge(read_config(file), sweep.overrides), ref.overrides)
         exp = _validate(source, f"experiments[{i}] ({file.name})", exp_data)
         if exp.name in experiments:
@@ -217,9 +192,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
     pretrain = None
     if sweep.pretrain is not None:
         p = sweep.pretrain
-        file = experiment_path(p.experiment, path.parent)
-        if not file.exists():
-            raise ConfigError(f"{source}: pretrain.experiment: {p.experiment!r}: {str(file)!r} is missing")
+        file = config_path(p.experiment, EXPERIMENT_DIR, f"{source}: pretrain.experiment", "experiment", path.parent)
         pretrain = deep_merge(read_config(file), p.overrides)
         pre = _validate(source, "pretrain.experiment", pretrain)
         if pre.pretrain is None:
