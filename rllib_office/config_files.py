@@ -12,10 +12,18 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from pydantic import BaseModel, ConfigDict
 
 from rllib_office.errors import ConfigError
 
 YAML_SUFFIXES = (".yaml", ".yml")
+
+
+class ConfigModel(BaseModel):
+    """The base of every config schema: a typo'd field is an error (extra="forbid"), and a
+    validated config cannot change after the edge (frozen=True)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
 
 
 def config_path(name: str | Path, folder: Path, kind: str, noun: str = "name", base: Path | None = None) -> Path:

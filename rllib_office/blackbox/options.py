@@ -5,16 +5,14 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
+
+from rllib_office.config_files import ConfigModel
 
 BlackBoxKind = Literal["cmaes", "tpe", "gp", "random_search"]
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class BlackBoxSchedule(_Frozen):
+class BlackBoxSchedule(ConfigModel):
     """A black-box controller's days: one candidate (or the incumbent) deployed per real day."""
 
     real_days: int = Field(ge=1, description="stop after this many real (target) days")
@@ -31,14 +29,14 @@ class BlackBoxSchedule(_Frozen):
     )
 
 
-class CmaEsOptions(_Frozen):
+class CmaEsOptions(ConfigModel):
     """optuna.samplers.CmaEsSampler's options."""
 
     sigma0: float = Field(gt=0, description="initial step size, in action units (the box is [-1, 1])")
     popsize: int | None = Field(ge=2, description="candidates per generation; null: CMA-ES's 4 + 3 ln(10)")
 
 
-class TPEOptions(_Frozen):
+class TPEOptions(ConfigModel):
     """optuna.samplers.TPESampler's options (multivariate TPE)."""
 
     n_startup_trials: int = Field(ge=0, description="random candidates before TPE's model is used")
@@ -46,14 +44,14 @@ class TPEOptions(_Frozen):
     multivariate: bool
 
 
-class GPOptions(_Frozen):
+class GPOptions(ConfigModel):
     """optuna.samplers.GPSampler's options."""
 
     n_startup_trials: int = Field(ge=0, description="random candidates before the GP is fit")
     deterministic_objective: bool = Field(description="true: the GP fits no noise term (a deterministic office)")
 
 
-class BlackBoxRun(_Frozen):
+class BlackBoxRun(ConfigModel):
     """What a black-box run needs: its sampler, seed, office and schedule."""
 
     kind: BlackBoxKind

@@ -13,15 +13,13 @@ from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import (
-    BaseModel,
-    ConfigDict,
     Field,
     ValidationInfo,
     field_validator,
     model_validator,
 )
 
-from rllib_office.config_files import config_path, read_config
+from rllib_office.config_files import ConfigModel, config_path, read_config
 from rllib_office.data.behaviour import check_options, get_behaviour
 from rllib_office.data.schema import Format
 from rllib_office.errors import ConfigError, validated
@@ -33,11 +31,7 @@ from rllib_office.sim.scenario import ResponseName, Scenario, load_scenario
 OUTCOME_FREE_OBSERVATIONS = frozenset({"price", "round_day"})
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Uniform(_Frozen):
+class Uniform(ConfigModel):
     """A parameter drawn once per environment variant, uniformly in [low, high]."""
 
     distribution: Literal["uniform"] = "uniform"
@@ -51,7 +45,7 @@ class Uniform(_Frozen):
         return self
 
 
-class BehaviourSpec(_Frozen):
+class BehaviourSpec(ConfigModel):
     """Which registered behaviour chooses the actions, and its options."""
 
     name: str
@@ -70,7 +64,7 @@ class BehaviourSpec(_Frozen):
         return v if name is None else check_options(name, v)
 
 
-class DatasetConfig(_Frozen):
+class DatasetConfig(ConfigModel):
     """One dataset, fully determined: the same config gives the same bytes."""
 
     id: str = Field(pattern=r"^[a-z0-9][a-z0-9_.-]*$")

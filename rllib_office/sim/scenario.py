@@ -17,14 +17,13 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import (
     BaseModel,
-    ConfigDict,
     Field,
     ValidationInfo,
     field_validator,
     model_validator,
 )
 
-from rllib_office.config_files import config_path, deep_merge, read_config
+from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.paths import SCENARIO_DIR
 
@@ -44,21 +43,17 @@ ObservationPart = Literal["price", "prev_demand", "round_day"]
 RewardName = Literal["log_cost_regularized", "log_cost", "neg_cost"]
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class MultiplierParams(_Frozen):
+class MultiplierParams(ConfigModel):
     """Points sensitivity m of the linear and sinusoidal models (and the 2021 threshold_exp)."""
 
     multiplier: float = Field(ge=0.0, allow_inf_nan=False)
 
 
-class NoParams(_Frozen):
+class NoParams(ConfigModel):
     """The paper-text threshold_exp model has no parameter."""
 
 
-class CurtailShiftParams(_Frozen):
+class CurtailShiftParams(ConfigModel):
     """Fractions of each hour's baseline that are fixed, curtailable and shiftable."""
 
     fixed: float = Field(allow_inf_nan=False)
@@ -77,7 +72,7 @@ class CurtailShiftParams(_Frozen):
         return self
 
 
-class Responses(_Frozen):
+class Responses(ConfigModel):
     """Parameters of every response model; the scenario's `response` picks the active one."""
 
     linear: MultiplierParams
@@ -104,7 +99,7 @@ def _readonly(values: list[float]) -> np.ndarray:
     return a
 
 
-class NoiseParams(_Frozen):
+class NoiseParams(ConfigModel):
     """Day-to-day noise of each worker (docs/simulator.md, "Harder offices": officelearn-2021-noisy).
 
     Each day each worker ignores the points with probability `ignore_probability` (its demand
@@ -116,7 +111,7 @@ class NoiseParams(_Frozen):
     sigma: float = Field(ge=0.0, allow_inf_nan=False)
 
 
-class WorkerMix(_Frozen):
+class WorkerMix(ConfigModel):
     """A mixed office (`response: mixed`): response types by share, a multiplier per worker.
 
     The office's `people` split by largest remainder of the shares, in the order listed (an
@@ -153,7 +148,7 @@ class WorkerMix(_Frozen):
         return counts
 
 
-class TariffCatalogue(_Frozen):
+class TariffCatalogue(ConfigModel):
     """Real-time prices (officelearn-2021-rtp): `profiles` day tariffs drawn once from `catalogue_seed`.
 
     Profile k: off-peak price uniform in `offpeak_usd_per_kwh`, and `peak_hours` hours from a
@@ -195,7 +190,7 @@ class TariffCatalogue(_Frozen):
         return out
 
 
-class Scenario(_Frozen):
+class Scenario(ConfigModel):
     """One office: who works there, what they pay, how they respond, how the controller is scored."""
 
     name: str

@@ -10,10 +10,10 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
 from rllib_office.blackbox.options import BlackBoxRun, BlackBoxSchedule, CmaEsOptions, GPOptions, TPEOptions
-from rllib_office.config_files import config_path, deep_merge, read_config
+from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.paths import EXPERIMENT_DIR
 from rllib_office.sim.scenario import load_scenario
@@ -45,14 +45,10 @@ NEEDS: dict[str, tuple[str, ...]] = {
 PLANNING_DATA = {"dagger_sac": "random", "offline_dagger_sac": "random", "two_stage_dagger_sac": "own"}
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
 Beta = Annotated[float, Field(ge=0, lt=1)]  # an Adam beta: 1 or more never forgets, below 0 diverges
 
 
-class SACParams(_Frozen):
+class SACParams(ConfigModel):
     """The paper's SAC (docs/method.md, "The protocol"); RLlib defaults where it is silent."""
 
     hidden: list[Annotated[int, Field(ge=1)]] = Field(min_length=1)
@@ -71,7 +67,7 @@ class SACParams(_Frozen):
     )
 
 
-class OnlineSchedule(_Frozen):
+class OnlineSchedule(ConfigModel):
     """How real days are deployed and learned from."""
 
     real_days: int = Field(ge=1, description="stop after this many real (target) days")
@@ -88,7 +84,7 @@ class OnlineSchedule(_Frozen):
     checkpoints_to_keep: int = Field(ge=1, description="the latest checkpoints a run keeps (resuming needs one)")
 
 
-class PretrainSchedule(_Frozen):
+class PretrainSchedule(ConfigModel):
     """Offline SAC on a dataset of simulated days."""
 
     dataset: str = Field(description="a shipped dataset config's name (offline_data/NAME) or a folder (data.locate)")
@@ -111,7 +107,7 @@ class PretrainSchedule(_Frozen):
         return max(1, math.ceil(self.epochs * self.dataset_rows() / (self.updates_per_iteration * batch_size)))
 
 
-class PlanningSchedule(_Frozen):
+class PlanningSchedule(ConfigModel):
     """DAgger's planning model and its blending schedule (Alg. 1: M_1, beta)."""
 
     model: str = Field(description="planning model config: a name in tune_configs/planning/ or a YAML path")
@@ -122,13 +118,13 @@ class PlanningSchedule(_Frozen):
     decay: float = Field(gt=0, le=1, description="beta: M_{i+1} = beta M_i")
 
 
-class ScoreParams(_Frozen):
+class ScoreParams(ConfigModel):
     """How a run's tables become scores (docs/method.md, "The scores")."""
 
     window_days: int = Field(ge=1, description="trailing window of the data cost and final cost")
 
 
-class Experiment(_Frozen):
+class Experiment(ConfigModel):
     """One training run (a Tune experiment of one trial)."""
 
     name: str
@@ -226,7 +222,7 @@ class Experiment(_Frozen):
 def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> Experiment:
     """A validated Experiment from a shipped name (`online_sac`) or a YAML file (with `extends:`)
     and `--set` overrides."""
-    data = read_config(config_path(path, EXPERIMENT_DIR, "experiment"))
+    data = read_config(config_path(path, EXPERIMENT_DIR, "experiment", noun="experiment"))
     if overrides:
         data = deep_merge(data, overrides)
     source = f"experiment {data.get('name', Path(path).stem)!r}"

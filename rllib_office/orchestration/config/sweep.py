@@ -17,7 +17,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from rllib_office.config_files import config_path, deep_merge, nested, read_config
+from rllib_office.config_files import ConfigModel, config_path, deep_merge, nested, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.orchestration.config.experiment import Experiment
 from rllib_office.paths import EXPERIMENT_DIR, SWEEP_DIR
@@ -26,11 +26,7 @@ SEED = "seed"
 PRETRAIN_CHECKPOINT = "pretrain_checkpoint"  # the trial parameter naming the checkpoint fine-tuned
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class ExperimentRef(_Frozen):
+class ExperimentRef(ConfigModel):
     """One experiment of the sweep: a YAML in tune_configs/experiments/ (by name) or a path."""
 
     config: str
@@ -38,7 +34,7 @@ class ExperimentRef(_Frozen):
     overrides: dict[str, Any] = Field(default_factory=dict, description="for this experiment, after the sweep's")
 
 
-class Domain(_Frozen):
+class Domain(ConfigModel):
     """A sampled dimension (Tune's search space): exactly one of the four."""
 
     uniform: tuple[float, float] | None = None
@@ -79,7 +75,7 @@ class Domain(_Frozen):
         return tune.randint(*self.randint)
 
 
-class PretrainStage(_Frozen):
+class PretrainStage(ConfigModel):
     """The checkpoint(s) that trials with `init_from` fine-tune.
 
     `run` names a pretrain run folder: used as it is when finished, else `experiment` is trained
@@ -102,12 +98,12 @@ class PretrainStage(_Frozen):
         return self
 
 
-class Resources(_Frozen):
+class Resources(ConfigModel):
     cpu: float = Field(1.0, gt=0, allow_inf_nan=False)
     gpu: float = Field(0.0, ge=0, allow_inf_nan=False)
 
 
-class Sweep(_Frozen):
+class Sweep(ConfigModel):
     """A Ray Tune experiment of many trials: experiments x grid x samples (x pretrain checkpoints)."""
 
     name: str
