@@ -1,6 +1,6 @@
 """The experiment config: one validated description of a training run, read before Ray starts.
 
-Fields map one to one onto RLlib's SAC config (`rllib_office.rl.configs.algorithm_config`);
+Fields map one to one onto RLlib's SAC config (`rllib_office.orchestration.training.algo_config.algorithm_config`);
 a typo, a negative batch size or a dataset that does not exist fails here, in one line.
 """
 
