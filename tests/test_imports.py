@@ -123,3 +123,35 @@ def test_sac_behaviour_is_found_without_importing_it_first():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr[-2000:]
+
+
+def _resolves(dotted: str) -> bool:
+    """`rllib_office.a.b.name`: the longest importable module prefix has the rest as attributes."""
+    import importlib
+
+    parts = dotted.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ModuleNotFoundError:
+            continue
+        for attr in parts[i:]:
+            if not hasattr(obj, attr):
+                return False
+            obj = getattr(obj, attr)
+        return True
+    return False
+
+
+def test_every_dotted_name_the_code_and_docs_cite_exists():
+    """A docstring or page that names `rllib_office.x.y` names something real (a move left one
+    naming a module that did not exist)."""
+    import re
+
+    root = PACKAGE.parent
+    texts = [*PACKAGE.rglob("*.py"), root / "README.md", *(root / "docs").glob("*.md"), root / "pyproject.toml"]
+    cited = {m for p in texts for m in re.findall(r"rllib_office(?:\.[A-Za-z_][A-Za-z_0-9]*)+", p.read_text())}
+    cited.discard("rllib_office.behaviours")  # the entry-point group of dataset behaviours, not a module
+    assert cited, "the scan found no names"
+    missing = sorted(m for m in cited if not _resolves(m))
+    assert not missing, f"named but not found: {missing}"
