@@ -146,3 +146,38 @@ def test_init_from_carries_log_alpha_unless_asked_for_a_fresh_one(trained):
         assert _log_alpha(fresh) == pytest.approx(math.log(exp.sac.initial_alpha))
     finally:
         fresh.stop()
+
+
+def test_the_actor_waits_for_actor_starts_days_while_the_critics_learn(ray_session):
+    """Critic warm-up: below `actor_starts_days` real days an update moves the critics and not
+    the policy; from that day on it moves both."""
+    from ray.rllib.utils.metrics import NUM_ENV_STEPS_SAMPLED_LIFETIME
+
+    exp = _experiment()
+    exp = exp.model_copy(update={"online": exp.online.model_copy(update={"actor_starts_days": 100})})
+    algo = algorithm_config(exp).build_algo()
+    try:
+        module = _learner(algo).module[DEFAULT_MODULE_ID].unwrapped()
+
+        def weights() -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+            actor = [*module.pi_encoder.parameters(), *module.pi.parameters()]
+            return [p.detach().clone() for p in actor], [p.detach().clone() for p in module.qf.parameters()]
+
+        def update(days: int) -> None:
+            algo.learner_group.update(
+                batch=_multi_day_batch(exp, 4 * 32, seed=days), minibatch_size=32, num_epochs=1,
+                shuffle_batch_per_epoch=False, timesteps={NUM_ENV_STEPS_SAMPLED_LIFETIME: days},
+            )  # fmt: skip
+
+        def moved(before: list[torch.Tensor], after: list[torch.Tensor]) -> bool:
+            return any(not torch.equal(a, b) for a, b in zip(before, after, strict=True))
+
+        pi0, q0 = weights()
+        update(99)
+        pi1, q1 = weights()
+        assert moved(q0, q1) and not moved(pi0, pi1)  # the critics learn, the actor waits
+        update(100)
+        pi2, q2 = weights()
+        assert moved(q1, q2) and moved(pi1, pi2)
+    finally:
+        algo.stop()

@@ -3,6 +3,11 @@
 RLlib updates SAC's targets once per `Learner.update` call. The suite hands the learner many
 minibatches per call (one call per training iteration, the cheap path), so the targets are
 updated after each minibatch's step instead: the classic SAC schedule, tau per gradient step.
+
+A critic warm-up (`actor_starts_days`): until the run has that many real days, the policy's
+optimizer does not step (the critics and the temperature do). A fine-tuned controller's critics
+were fit on simulated days; letting them first fit the target office keeps the pretrained
+policy from following their early errors.
 """
 
 from __future__ import annotations
@@ -14,8 +19,10 @@ from ray.rllib.algorithms.sac.torch.sac_torch_learner import SACTorchLearner
 from ray.rllib.core.learner.learner import Learner
 from ray.rllib.core.rl_module.apis import TargetNetworkAPI
 from ray.rllib.utils.annotations import override
+from ray.rllib.utils.metrics import NUM_ENV_STEPS_SAMPLED_LIFETIME
 
 LOG_ALPHA = "log_alpha"  # key of the temperature in the learner's state
+POLICY_OPTIMIZER = "policy"  # SACTorchLearner's name of the actor's optimizer
 
 
 class OfficeSACTorchLearner(SACTorchLearner):
@@ -34,6 +41,13 @@ class OfficeSACTorchLearner(SACTorchLearner):
                     main += [p.data for p in main_net.parameters()]
                     target += [p.data for p in target_net.parameters()]
                 self._polyak.append((main, target, self.config.get_config_for_module(module_id).tau))
+
+    @override(SACTorchLearner)
+    def update(self, *args: Any, timesteps: dict[str, Any] | None = None, **kwargs: Any) -> Any:
+        # The algorithm passes the run's real days with every call (OfficeSAC._learn).
+        days = int((timesteps or {}).get(NUM_ENV_STEPS_SAMPLED_LIFETIME, 0))
+        self._actor_frozen = days < getattr(self.config, "actor_starts_days", 0)
+        return super().update(*args, timesteps=timesteps, **kwargs)
 
     @override(SACTorchLearner)
     def configure_optimizers_for_module(self, module_id: str, config: Any = None) -> None:
@@ -62,6 +76,17 @@ class OfficeSACTorchLearner(SACTorchLearner):
         schedule or a grad scaler, RLlib's own path runs (a norm that overflows on finite values
         takes it too: the same result, slower).
         """
+        if getattr(self, "_actor_frozen", False):  # critic warm-up: the policy's optimizer skips
+            frozen = {
+                pid
+                for module_id in self._module_optimizers
+                for name, optim in self.get_optimizers_for_module(module_id)
+                if name == POLICY_OPTIMIZER
+                for pid in self.filter_param_dict_for_optimizer(self._params, optim)
+            }
+            gradients_dict = {pid: g for pid, g in gradients_dict.items() if pid not in frozen}
+            for pid in frozen:
+                self._params[pid].grad = None  # Adam leaves a parameter without a gradient as it is
         grads = list(gradients_dict.values())
         if (
             self.config.torch_skip_nan_gradients

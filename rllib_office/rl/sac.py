@@ -72,6 +72,7 @@ class OfficeSACConfig(SACConfig):
         register_envs()
         self.updates_per_day = 1.0
         self.learning_starts_days = 256
+        self.actor_starts_days = 0  # critic warm-up: the actor steps from this many real days on
         self.offline_updates_per_iteration = 100
         self.eval_every_days = 50
         self.eval_days = 1
@@ -95,6 +96,7 @@ class OfficeSACConfig(SACConfig):
         *,
         updates_per_day: float = NotProvided,
         learning_starts_days: int = NotProvided,
+        actor_starts_days: int = NotProvided,
         offline_updates_per_iteration: int = NotProvided,
         eval_every_days: int = NotProvided,
         eval_days: int = NotProvided,
@@ -111,6 +113,7 @@ class OfficeSACConfig(SACConfig):
         given = {
             "updates_per_day": updates_per_day,
             "learning_starts_days": learning_starts_days,
+            "actor_starts_days": actor_starts_days,
             "offline_updates_per_iteration": offline_updates_per_iteration,
             "eval_every_days": eval_every_days,
             "eval_days": eval_days,
@@ -145,6 +148,8 @@ class OfficeSACConfig(SACConfig):
         super().validate()
         if self.updates_per_day < 0:
             self._value_error(f"updates_per_day must be >= 0 (got {self.updates_per_day})")
+        if self.actor_starts_days < 0:
+            self._value_error(f"actor_starts_days must be >= 0 (got {self.actor_starts_days})")
         if self.offline_updates_per_iteration < 1:
             self._value_error("offline_updates_per_iteration must be >= 1")
         if self.eval_every_days < 1 or self.eval_days < 1:

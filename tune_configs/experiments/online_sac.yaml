@@ -8,6 +8,7 @@ online:
   days_per_iteration: 10        # days deployed with one policy before it learns from them
   updates_per_day: 1.0          # gradient steps per real day (RLlib SAC's native ratio)
   learning_starts_days: 256     # one batch of real days before the first update
+  actor_starts_days: 0          # critic warm-up: real days before the actor's first update (0: with the critic)
   replay_capacity: 1000000
   eval_every_days: 50           # the deterministic policy, evaluated (never counted as data)
   eval_days: 1                  # the office is deterministic: one day tells its cost

@@ -74,6 +74,9 @@ class OnlineSchedule(ConfigModel):
     days_per_iteration: int = Field(ge=1, description="days deployed with one policy before it learns")
     updates_per_day: float = Field(ge=0, allow_inf_nan=False)
     learning_starts_days: int = Field(ge=0)
+    actor_starts_days: int = Field(
+        ge=0, description="critic warm-up: the actor's first update waits for this many real days (0: none)"
+    )
     replay_capacity: int = Field(ge=1)
     eval_every_days: int = Field(ge=1)
     eval_days: int = Field(ge=1)

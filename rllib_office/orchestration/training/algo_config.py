@@ -62,6 +62,7 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
             .training(
                 updates_per_day=o.updates_per_day,
                 learning_starts_days=o.learning_starts_days,
+                actor_starts_days=o.actor_starts_days,
                 eval_every_days=o.eval_every_days,
                 eval_days=o.eval_days,
                 explore_every_iterations=o.explore_every_iterations,
