@@ -78,4 +78,15 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
             "decay": p.decay,
         }
         cfg = cfg.training(planning=settings)
+    if exp.ensemble is not None:  # Reverse DAgger (rllib_office.rl.ensemble_mixing)
+        e = exp.ensemble
+        settings = {
+            "data": "ensemble",
+            "ensemble": exp.ensemble_config().model_dump(mode="json"),
+            "max_ratio": e.max_ratio,
+            "error_high_usd": e.error_high_usd,
+            "error_low_usd": e.error_low_usd,
+            "max_disagreement_usd": e.max_disagreement_usd,
+        }
+        cfg = cfg.training(planning=settings)
     return cfg

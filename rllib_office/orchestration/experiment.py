@@ -19,10 +19,11 @@ from rllib_office.sim.scenario import load_scenario
 
 if TYPE_CHECKING:
     from rllib_office.planning.config import PlanningModelConfig
+    from rllib_office.planning.ensemble import EnsembleConfig
 
 Kind = Literal[
     "online_sac", "pretrain_sac", "offline_online_sac", "dagger_sac", "offline_dagger_sac", "two_stage_dagger_sac",
-    "cmaes", "tpe", "gp", "random_search",
+    "cmaes", "tpe", "gp", "random_search", "reverse_dagger_sac", "offline_reverse_dagger_sac",
 ]  # fmt: skip
 # The black-box controllers (rllib_office.blackbox): an Optuna sampler deploys one candidate a day.
 BLACKBOX_KINDS = ("cmaes", "tpe", "gp", "random_search")
@@ -38,6 +39,8 @@ NEEDS: dict[str, tuple[str, ...]] = {
     "tpe": ("blackbox", "tpe"),
     "gp": ("blackbox", "gp"),
     "random_search": ("blackbox",),
+    "reverse_dagger_sac": ("online", "ensemble"),
+    "offline_reverse_dagger_sac": ("online", "ensemble", "init_from"),
 }
 # Where each DAgger kind's planning model gets its data (rllib_office.rl.mixing): random days
 # first (billed as TOU), or the run's own first real days (2-Stage).
@@ -121,6 +124,30 @@ class PlanningSchedule(_Frozen):
     decay: float = Field(gt=0, le=1, description="beta: M_{i+1} = beta M_i")
 
 
+class EnsembleSchedule(_Frozen):
+    """Reverse DAgger: the online planning ensemble and its reverse schedule (docs/method.md)."""
+
+    model: str = Field(description="each member's planning model config: a name in tune_configs/planning/ or a YAML path")
+    model_overrides: dict[str, Any] = Field(default_factory=dict, description="fields of that config to override")
+    members: int = Field(ge=1, description="K: bootstrapped members, each fit on its own resample of the real days")
+    first_fit_days: int = Field(ge=2, description="real days before the first fit (a multiple of online.days_per_iteration)")
+    refit_every_days: int = Field(ge=1, description="N: refit on all real days so far every N more (a multiple of online.days_per_iteration)")
+    warm_start: bool = Field(description="a refit continues from each member's previous weights (else from a fresh init)")
+    max_ratio: float = Field(ge=0, allow_inf_nan=False, description="planning days per real day once the tracked error is at or below error_low_usd")
+    error_high_usd: float = Field(gt=0, allow_inf_nan=False, description="tracked error ($/day MAE) at or above which no planning days are added")
+    error_low_usd: float = Field(ge=0, allow_inf_nan=False, description="tracked error ($/day MAE) at or below which max_ratio is reached")
+    max_disagreement_usd: float | None = Field(
+        default=None, gt=0, allow_inf_nan=False,
+        description="drop planning days whose bill the members' sd exceeds ($); null keeps them all",
+    )  # fmt: skip
+
+    @model_validator(mode="after")
+    def _ramp(self) -> EnsembleSchedule:
+        if self.error_low_usd >= self.error_high_usd:
+            raise ValueError(f"error_low_usd ({self.error_low_usd}) must be below error_high_usd ({self.error_high_usd})")
+        return self
+
+
 class ScoreParams(_Frozen):
     """How a run's tables become scores (docs/method.md, "The scores")."""
 
@@ -142,6 +169,7 @@ class Experiment(_Frozen):
     pretrain: PretrainSchedule | None = None
     init_from: str | None = None
     planning: PlanningSchedule | None = None
+    ensemble: EnsembleSchedule | None = None
     blackbox: BlackBoxSchedule | None = None
     cmaes: CmaEsOptions | None = None
     tpe: TPEOptions | None = None
@@ -153,7 +181,7 @@ class Experiment(_Frozen):
         needs = NEEDS[self.kind]
         if (self.sac is None) != (self.kind in BLACKBOX_KINDS):
             raise ValueError(f"kind {self.kind!r} " + ("takes no `sac`" if self.sac else "needs `sac`"))
-        for part in ("online", "pretrain", "init_from", "planning", "blackbox", *BLACKBOX_KINDS[:-1]):
+        for part in ("online", "pretrain", "init_from", "planning", "ensemble", "blackbox", *BLACKBOX_KINDS[:-1]):
             present = getattr(self, part) is not None
             if part in needs and not present:
                 raise ValueError(f"kind {self.kind!r} needs `{part}`")
@@ -185,8 +213,34 @@ class Experiment(_Frozen):
         target = {"scenario": self.scenario, "scenario_overrides": self.scenario_overrides, "seed": self.seed}
         return load_planning_config(p.model, {**target, **p.model_overrides})
 
+    def ensemble_config(self) -> EnsembleConfig:
+        """The online ensemble's validated config: members fit on this experiment's office and seed."""
+        from rllib_office.planning.config import load_planning_config
+        from rllib_office.planning.ensemble import EnsembleConfig
+
+        e = self.ensemble
+        target = {"scenario": self.scenario, "scenario_overrides": self.scenario_overrides, "seed": self.seed}
+        member = load_planning_config(e.model, {**target, **e.model_overrides})
+        fields = {"members": e.members, "first_fit_days": e.first_fit_days, "refit_every_days": e.refit_every_days}
+        return EnsembleConfig(member=member, warm_start=e.warm_start, **fields)
+
+    def _check_ensemble(self) -> None:
+        """The members' config loads, and the fits fall on iteration boundaries."""
+        if self.ensemble is None:
+            return
+        self.ensemble_config()
+        per = self.online.days_per_iteration
+        for field in ("first_fit_days", "refit_every_days"):
+            days = getattr(self.ensemble, field)
+            if days % per:
+                raise ConfigError(
+                    f"experiment {self.name!r}: ensemble.{field}: {days} must be a multiple of "
+                    f"online.days_per_iteration ({per})"
+                )
+
     def _check_planning(self) -> None:
         """The planning model's config loads, and its data days fit the run's schedule."""
+        self._check_ensemble()
         if self.planning is None:
             return
         days = self.planning_model_config().data_days

@@ -8,6 +8,8 @@ Layout of a run folder `DIR` (`rllib-office train CONFIG --out DIR`):
     DIR/evals.parquet     every evaluation of the deterministic policy (same columns)
     DIR/summary.json      the scores (rllib_office.orchestration.scores) and the checkpoints
     DIR/planning_model/   DAgger runs: the planning model (rllib_office.planning.model), from the final checkpoint
+    DIR/planning_ensemble/  Reverse DAgger runs: the online ensemble's members and its tracked-error
+                          records (errors.json; rllib_office.planning.ensemble), from the final checkpoint
 """
 
 from __future__ import annotations
@@ -147,7 +149,7 @@ def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra
     (a sweep calls it for each trial's folder)."""
     from rllib_office.orchestration.scores import summarize
     from rllib_office.planning.model import METADATA_FILE
-    from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, EVALS_FILE, PLANNING_DIR, SIMULATED_DAYS
+    from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, ENSEMBLE_DIR, EVALS_FILE, PLANNING_DIR, SIMULATED_DAYS
 
     for name in (DAYS_FILE, EVALS_FILE):
         shutil.copyfile(ckpt / name, out / name)
@@ -163,6 +165,10 @@ def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra
             "heldout": meta["report"]["heldout"],
             "test": meta["report"]["test"],
         }
+    if (ckpt / ENSEMBLE_DIR).exists():  # Reverse DAgger: its online ensemble and its tracked error
+        shutil.copytree(ckpt / ENSEMBLE_DIR, out / ENSEMBLE_DIR, dirs_exist_ok=True)
+        meta = json.loads((out / ENSEMBLE_DIR / METADATA_FILE).read_text())
+        summary["planning_ensemble"] = {"folder": str(out / ENSEMBLE_DIR), **meta}
     if exp.init_from:  # the pretraining's simulated days (up to its checkpoint) are this controller's too
         init = final_checkpoint(Path(exp.init_from), "init_from")
         pre = json.loads((init / COUNTS_FILE).read_text())[SIMULATED_DAYS]

@@ -33,15 +33,17 @@ class PlanningEnv(OfficeEnv):
     As `OfficeEnv`; `demand_wh` and every figure derived from it are the model's prediction.
 
     ## Arguments
-    `model`: a `PlanningModel` or a folder it was saved to (`PlanningModel.save`);
+    `model`: a `PlanningModel` or a folder it was saved to (`PlanningModel.save`), or a
+    `PlanningEnsemble` (its members' mean demand);
     `scenario`: default the model's own (with its overrides); keyword overrides of any field.
 
     ## Version History
-    - v0: first version.
+    - v0: first version; `model` may be a `PlanningEnsemble` (no new id: same spaces, same rules).
     """
 
     def __init__(self, model: str | Path | PlanningModel, scenario: str | Scenario | None = None, **overrides: Any):
-        self.model = model if isinstance(model, PlanningModel) else load_planning_model(model)
+        # A model, or anything that predicts like one (planning.ensemble.PlanningEnsemble).
+        self.model = load_planning_model(model) if isinstance(model, (str, Path)) else model
         if scenario is None:
             scenario, overrides = self.model.config.scenario, {**self.model.config.scenario_overrides, **overrides}
         super().__init__(scenario, **overrides)

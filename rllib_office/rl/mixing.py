@@ -64,8 +64,7 @@ class PlanningMixer:
         self.planning_days = 0
         self._points = np.zeros((0, HOURS))  # the model's data days
         self._demand = np.zeros((0, HOURS))
-        self._envs: list[PlanningEnv] = []
-        self._obs: list[np.ndarray] = []
+        self._rollouts = PlanningRollouts()
 
     @property
     def ratio(self) -> float:
@@ -109,24 +108,9 @@ class PlanningMixer:
         n = self.schedule.planning_days(self.blend_iterations, real_days)
         if n == 0:
             return None
-        while len(self._envs) < n:
-            env = PlanningEnv(self.model)
-            self._envs.append(env)
-            self._obs.append(env.reset()[0])
-        obs = np.stack(self._obs[:n])
-        actions = _explore(module, obs, self._envs[0].action_space)
-        rewards, next_obs, terminateds = np.empty(n, np.float32), np.empty_like(obs), np.empty(n, np.bool_)
-        for k, (env, action) in enumerate(zip(self._envs[:n], actions, strict=True)):
-            next_obs[k], rewards[k], terminateds[k], truncated, _ = env.step(action)
-            self._obs[k] = env.reset()[0] if terminateds[k] or truncated else next_obs[k]
+        columns, _ = self._rollouts.sample(module, self.model, n)
         self.planning_days += n
-        return {
-            Columns.OBS: obs,
-            Columns.ACTIONS: actions,
-            Columns.REWARDS: rewards,
-            Columns.NEXT_OBS: next_obs,
-            Columns.TERMINATEDS: terminateds,
-        }
+        return columns
 
     # -- state ---------------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:
@@ -143,7 +127,42 @@ class PlanningMixer:
         self.planning_days = int(state["planning_days"])
         self._points, self._demand = np.asarray(state["points"]), np.asarray(state["demand"])
         self.model = None if state["model"] is None else PlanningModel.from_state(state["model"])
-        self._envs, self._obs = [], []  # planning episodes restart (one-day episodes: nothing lost)
+        self._rollouts = PlanningRollouts()  # planning episodes restart (one-day episodes: nothing lost)
+
+
+class PlanningRollouts:
+    """Planning days of one model, sampled with the learner's exploration policy on
+    `PlanningEnv` instances kept between iterations (rebuilt when the model changes)."""
+
+    def __init__(self) -> None:
+        self._model: Any = None
+        self._envs: list[PlanningEnv] = []
+        self._obs: list[np.ndarray] = []
+
+    def sample(self, module: Any, model: Any, n: int) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """n planning transitions (RLlib columns) and the points each day deployed (n, 10)."""
+        if model is not self._model:
+            self._model, self._envs, self._obs = model, [], []
+        while len(self._envs) < n:
+            env = PlanningEnv(model)
+            self._envs.append(env)
+            self._obs.append(env.reset()[0])
+        obs = np.stack(self._obs[:n])
+        actions = _explore(module, obs, self._envs[0].action_space)
+        rewards, next_obs, terminateds = np.empty(n, np.float32), np.empty_like(obs), np.empty(n, np.bool_)
+        points = np.empty((n, HOURS))
+        for k, (env, action) in enumerate(zip(self._envs[:n], actions, strict=True)):
+            next_obs[k], rewards[k], terminateds[k], truncated, info = env.step(action)
+            points[k] = info["points"]
+            self._obs[k] = env.reset()[0] if terminateds[k] or truncated else next_obs[k]
+        columns = {
+            Columns.OBS: obs,
+            Columns.ACTIONS: actions,
+            Columns.REWARDS: rewards,
+            Columns.NEXT_OBS: next_obs,
+            Columns.TERMINATEDS: terminateds,
+        }
+        return columns, points
 
 
 def _explore(module: Any, obs: np.ndarray, space: gym.spaces.Box) -> np.ndarray:

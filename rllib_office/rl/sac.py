@@ -43,6 +43,7 @@ from ray.rllib.utils.metrics import (
 
 from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
+from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
 from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer
 from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.registration import register as register_envs
@@ -55,6 +56,22 @@ PLANNING_DAYS = "planning_days"  # the planning model's days (part of simulated_
 PLANNING_RATIO = "planning_ratio"  # M_i of the last blending iteration
 PLANNING_SAMPLING_TIMER = "planning_sampling"
 PLANNING_DIR = "planning_model"  # the planning model inside a checkpoint (PlanningModel.save)
+ENSEMBLE_DIR = "planning_ensemble"  # Reverse DAgger's online ensemble inside a checkpoint (OnlineEnsemble.save)
+# Reverse DAgger's ensemble (EnsembleMixer.metrics): the tracked error ($/day MAE on the newest real
+# days before they entered the fit), the constant baseline's on the same days, fits, days fit on,
+# planning days dropped for the members' disagreement.
+PLANNING_ERROR = "planning_error_usd_per_day"
+PLANNING_CONSTANT_ERROR = "planning_constant_error_usd_per_day"
+PLANNING_FITS = "planning_fits"
+PLANNING_FIT_DAYS = "planning_fit_days"
+PLANNING_FILTERED = "planning_days_filtered"
+_ENSEMBLE_METRICS = {
+    "error_usd": PLANNING_ERROR,
+    "constant_error_usd": PLANNING_CONSTANT_ERROR,
+    "fits": PLANNING_FITS,
+    "fit_days": PLANNING_FIT_DAYS,
+    "filtered_days": PLANNING_FILTERED,
+}
 EVAL_COST = "eval_cost_usd_per_day"
 DEPLOYED_COST = "deployed_cost_usd_per_day"
 OFFICE = "office"  # key of the suite's own state inside the algorithm's checkpointed state
@@ -86,7 +103,8 @@ class OfficeSACConfig(SACConfig):
         # The env on which the deterministic policy is evaluated (default: the training env).
         self.eval_env_id: str | None = None
         self.eval_env_config: dict[str, Any] = {}
-        # DAgger blending (rllib_office.rl.mixing.PlanningMixer's settings); None: plain SAC.
+        # DAgger blending (rllib_office.rl.mixing.PlanningMixer's settings, or with data "ensemble"
+        # Reverse DAgger's, rllib_office.rl.ensemble_mixing.EnsembleMixer); None: plain SAC.
         self.planning: dict[str, Any] | None = None
 
     @override(SACConfig)
@@ -151,8 +169,9 @@ class OfficeSACConfig(SACConfig):
             self._value_error("eval_every_days and eval_days must be >= 1")
         if self.explore_every_iterations < 1:
             self._value_error(f"explore_every_iterations must be >= 1 (got {self.explore_every_iterations})")
-        if self.planning is not None and self.planning.get("data") not in DATA_SOURCES:
-            self._value_error(f"planning['data'] must be one of {DATA_SOURCES} (got {self.planning.get('data')!r})")
+        sources = (*DATA_SOURCES, ENSEMBLE_DATA)
+        if self.planning is not None and self.planning.get("data") not in sources:
+            self._value_error(f"planning['data'] must be one of {sources} (got {self.planning.get('data')!r})")
 
 
 class OfficeSAC(SAC):
@@ -171,7 +190,7 @@ class OfficeSAC(SAC):
         self._update_credit = 0.0
         self._simulated_days = 0
         self._eval_env: gym.Env | None = None
-        self.mixer = PlanningMixer(self.config.planning) if self.config.planning else None
+        self.mixer = _mixer(self.config.planning) if self.config.planning else None
         if self.config.initial_weights:
             self.load_module_weights(self.config.initial_weights)
 
@@ -385,6 +404,9 @@ class OfficeSAC(SAC):
         if self.mixer is not None:
             self.metrics.log_value(PLANNING_DAYS, self.mixer.planning_days, reduce="max", window=1)
             self.metrics.log_value(PLANNING_RATIO, self.mixer.ratio, window=1)
+        if isinstance(self.mixer, EnsembleMixer):
+            for key, value in self.mixer.metrics().items():
+                self.metrics.log_value(_ENSEMBLE_METRICS[key], value, window=1)
 
     # -- state -------------------------------------------------------------------------------
     @override(SAC)
@@ -400,7 +422,9 @@ class OfficeSAC(SAC):
             "iteration": self.iteration,
         }
         (Path(checkpoint_dir) / COUNTS_FILE).write_text(json.dumps(counts))
-        if self.mixer is not None and self.mixer.model is not None:
+        if isinstance(self.mixer, EnsembleMixer):
+            self.mixer.online.save(Path(checkpoint_dir) / ENSEMBLE_DIR)
+        elif self.mixer is not None and self.mixer.model is not None:
             self.mixer.model.save(Path(checkpoint_dir) / PLANNING_DIR)
 
     @override(SAC)
@@ -430,3 +454,8 @@ class OfficeSAC(SAC):
             self.local_replay_buffer.set_state(office["replay"])
         if office.get("mixer") is not None and self.mixer is not None:
             self.mixer.set_state(office["mixer"])
+
+
+def _mixer(settings: dict[str, Any]) -> PlanningMixer | EnsembleMixer:
+    """DAgger's mixer, or Reverse DAgger's when the planning data is the online ensemble."""
+    return EnsembleMixer(settings) if settings["data"] == ENSEMBLE_DATA else PlanningMixer(settings)

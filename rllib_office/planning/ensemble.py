@@ -1,0 +1,240 @@
+"""The online planning ensemble: K bootstrapped planning models, refit on the run's own real days.
+
+No up-front data: the run's real days (what the controller deployed, and what the office did)
+are added as they come; once `first_fit_days` are in, and then every `refit_every_days` more,
+the K members are refit on ALL the days so far, each on its own bootstrap resample (n days
+drawn with replacement), stopping on its out-of-bag days (the days its resample left out: they
+pick the epoch as `heldout_days` do in `fit`). The ensemble predicts the members' mean.
+
+The tracked error, the honest measure of how good it is: at each refit, the days that arrived
+since the previous fit are first predicted by the ensemble as it stands (fit on older days
+only), and only then enter the fit. One `ErrorRecord` per refit after the first, in the units
+of `fit.prediction_errors` (Wh per hour, $ per day), beside the constant baseline that predicts
+the fitted days' mean demand. Every real day after the first fit is scored exactly once, before
+any member has seen it.
+
+Pure torch and numpy (never ray). Deterministic: member k of fit j draws its resample and its
+initial weights from the stream [seed, j, k] of the members' config seed.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from pydantic import BaseModel, ConfigDict, Field
+
+from rllib_office.planning.config import PlanningModelConfig
+from rllib_office.planning.fit import _train, office_of, prediction_errors
+from rllib_office.planning.model import METADATA_FILE, PlanningModel
+from rllib_office.sim.office import Office
+from rllib_office.sim.scenario import HOURS
+
+_ENSEMBLE_STREAM = 3  # beside fit's data, split and test streams of the same seed
+ERRORS_FILE = "errors.json"  # the tracked-error records, beside the members of a saved ensemble
+
+
+class EnsembleConfig(BaseModel):
+    """K members of the planning model (`member`: its network, optimizer and office), refit when."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    member: PlanningModelConfig
+    members: int = Field(ge=1)
+    first_fit_days: int = Field(ge=2)
+    refit_every_days: int = Field(ge=1)
+    warm_start: bool
+
+
+class PlanningEnsemble:
+    """K planning models fit on the same days; predicts their mean (what `PlanningEnv` needs:
+    `config` for the office, `predict` for the demand)."""
+
+    def __init__(self, members: list[PlanningModel]) -> None:
+        if not members:
+            raise ValueError("an ensemble needs at least one member")
+        self.members = members
+
+    @property
+    def config(self) -> PlanningModelConfig:
+        return self.members[0].config
+
+    def predict_all(self, points: np.ndarray) -> np.ndarray:
+        """Each member's demand (K, N, 10) in Wh."""
+        return np.stack([m.predict(points) for m in self.members])
+
+    def predict(self, points: np.ndarray) -> np.ndarray:
+        """The members' mean demand (N, 10) in Wh."""
+        return self.predict_all(points).mean(axis=0)
+
+    def cost_spread(self, office: Office, points: np.ndarray) -> np.ndarray:
+        """The members' disagreement on each day's bill: the sd over members of its $ (N,)."""
+        costs = np.stack([office.outcome(points, d).cost_usd for d in self.predict_all(points)])
+        return costs.std(axis=0)
+
+    def get_state(self) -> list[dict[str, Any]]:
+        return [m.get_state() for m in self.members]
+
+    @classmethod
+    def from_state(cls, state: list[dict[str, Any]]) -> PlanningEnsemble:
+        return cls([PlanningModel.from_state(s) for s in state])
+
+
+class ErrorRecord(BaseModel):
+    """The ensemble's error on the days [day_from, day_to) before they entered its fit."""
+
+    model_config = ConfigDict(frozen=True)
+
+    fit: int  # the fit that scored them (the ensemble of fit - 1 predicted them); fits count from 1
+    day_from: int
+    day_to: int
+    fit_days: int  # days the scoring ensemble had been fit on (all before day_from)
+    mae_wh: float
+    rmse_wh: float
+    usd_per_day_mae: float
+    constant_usd_per_day_mae: float
+
+
+class OnlineEnsemble:
+    """The run's real days, the ensemble fit on them, and its tracked error (see the module doc)."""
+
+    def __init__(self, config: EnsembleConfig) -> None:
+        self.config = config
+        self.office = office_of(config.member)
+        self.points = np.zeros((0, HOURS))
+        self.demand = np.zeros((0, HOURS))
+        self.ensemble: PlanningEnsemble | None = None
+        self.fits = 0
+        self.fitted_days = 0  # days the current ensemble was fit on (the first fitted_days of the data)
+        self.errors: list[ErrorRecord] = []
+
+    @property
+    def tracked_error(self) -> float | None:
+        """$ per day, mean absolute, on the newest scored days (None before any were scored)."""
+        return self.errors[-1].usd_per_day_mae if self.errors else None
+
+    def due(self) -> bool:
+        """Whether the days in now call for a fit (the first, or `refit_every_days` since the last)."""
+        n = len(self.points)
+        if self.ensemble is None:
+            return n >= self.config.first_fit_days
+        return n - self.fitted_days >= self.config.refit_every_days
+
+    def add(self, points: np.ndarray, demand_wh: np.ndarray) -> list[ErrorRecord]:
+        """Real days (points, mean demand); when a fit is due, the newest days are scored by the
+        ensemble as it stands, then every member is refit on all days. Returns the new records."""
+        self.points = np.concatenate([self.points, np.asarray(points, np.float64).reshape(-1, HOURS)])
+        self.demand = np.concatenate([self.demand, np.asarray(demand_wh, np.float64).reshape(-1, HOURS)])
+        if not self.due():
+            return []
+        new: list[ErrorRecord] = []
+        if self.ensemble is not None:
+            new.append(self.score(self.fitted_days, len(self.points)))
+            self.errors.append(new[-1])
+        self.refit()
+        return new
+
+    def score(self, start: int, stop: int) -> ErrorRecord:
+        """The current ensemble's error on days [start, stop) (days it must not have been fit on)."""
+        if self.ensemble is None or start < self.fitted_days:
+            raise ValueError(f"days from {start} were fit on (the ensemble saw the first {self.fitted_days})")
+        p, d = self.points[start:stop], self.demand[start:stop]
+        model = prediction_errors(self.ensemble.predict(p), self.office, p, d)
+        mean = self.demand[: self.fitted_days].mean(axis=0)
+        constant = prediction_errors(np.broadcast_to(mean, d.shape), self.office, p, d)
+        return ErrorRecord(
+            fit=self.fits + 1,
+            day_from=start,
+            day_to=stop,
+            fit_days=self.fitted_days,
+            mae_wh=model["mae_wh"],
+            rmse_wh=model["rmse_wh"],
+            usd_per_day_mae=model["usd_per_day_mae"],
+            constant_usd_per_day_mae=constant["usd_per_day_mae"],
+        )
+
+    def refit(self) -> None:
+        """Every member on its bootstrap resample of all the days so far."""
+        n = len(self.points)
+        previous = self.ensemble.members if (self.ensemble is not None and self.config.warm_start) else None
+        members = [
+            fit_member(self.config.member, self.points, self.demand, [self.fits + 1, k], None if previous is None else previous[k])
+            for k in range(self.config.members)
+        ]
+        self.ensemble = PlanningEnsemble(members)
+        self.fits += 1
+        self.fitted_days = n
+
+    # -- state ---------------------------------------------------------------------------------
+    def get_state(self) -> dict[str, Any]:
+        return {
+            "points": self.points.copy(),
+            "demand": self.demand.copy(),
+            "fits": self.fits,
+            "fitted_days": self.fitted_days,
+            "errors": [e.model_dump() for e in self.errors],
+            "ensemble": None if self.ensemble is None else self.ensemble.get_state(),
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self.points, self.demand = np.asarray(state["points"]), np.asarray(state["demand"])
+        self.fits, self.fitted_days = int(state["fits"]), int(state["fitted_days"])
+        self.errors = [ErrorRecord.model_validate(e) for e in state["errors"]]
+        self.ensemble = None if state["ensemble"] is None else PlanningEnsemble.from_state(state["ensemble"])
+
+    def save(self, folder: str | Path) -> Path:
+        """member_K/ (each a saved PlanningModel), metadata.json (the config, the fit count, the
+        days fit on) and errors.json (the tracked-error records)."""
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        if self.ensemble is not None:
+            for k, m in enumerate(self.ensemble.members):
+                m.save(folder / f"member_{k}")
+        meta = {
+            "config": self.config.model_dump(mode="json"),
+            "fits": self.fits,
+            "fitted_days": self.fitted_days,
+            "tracked_usd_per_day_mae": self.tracked_error,
+        }
+        (folder / METADATA_FILE).write_text(json.dumps(meta, indent=2))
+        (folder / ERRORS_FILE).write_text(json.dumps([e.model_dump() for e in self.errors], indent=2))
+        return folder
+
+
+def fit_member(
+    config: PlanningModelConfig,
+    points: np.ndarray,
+    demand: np.ndarray,
+    stream: list[int],
+    start: PlanningModel | None = None,
+) -> PlanningModel:
+    """One member on a bootstrap resample of the n days, early-stopped on its out-of-bag days
+    (all n when a resample happens to draw every day); `start`: weights to continue from."""
+    n = len(points)
+    rng = np.random.default_rng([config.seed, _ENSEMBLE_STREAM, *stream])
+    bag = rng.integers(0, n, size=n)
+    out = np.setdiff1d(np.arange(n), bag)
+    if not len(out):
+        out = np.arange(n)
+    # The member's config says what it was fit on (heldout_days below data_days, as validated).
+    member_config = config.model_copy(update={"data_days": n, "heldout_days": min(len(out), n - 1)})
+    threads = torch.get_num_threads()
+    with torch.random.fork_rng():
+        torch.manual_seed(int(rng.integers(2**31)))
+        torch.set_num_threads(config.torch_threads)
+        try:
+            model = PlanningModel(member_config)
+            if start is not None:
+                model.load_state_dict(copy.deepcopy(start.state_dict()))
+            model.set_statistics(points[bag], demand[bag])
+            tensors = [torch.as_tensor(a, dtype=torch.float32) for a in (points[bag], demand[bag], points[out], demand[out])]
+            best_epoch, epochs, best_loss = _train(model, member_config, *tensors)
+        finally:
+            torch.set_num_threads(threads)
+    model.eval()
+    model.report = {"fit_days": n, "out_of_bag_days": len(out), "best_epoch": best_epoch, "epochs_run": epochs}
+    return model

@@ -1,0 +1,105 @@
+"""Reverse DAgger's blending input: planning days of the online ensemble, as many as its tracked
+error earns.
+
+The ensemble (`rllib_office.planning.ensemble.OnlineEnsemble`) is fit on the run's own real
+days from the first `first_fit_days` on and refit every `refit_every_days`; nothing is deployed
+outside SAC, so there is no up-front data cost. Each iteration's T real days are handed to it
+as they come (`observe`: a due refit first scores the newest days, then fits on all of them);
+then floor(M(e) T) planning days are sampled on the members' mean (`ReverseSchedule`: M rises
+from 0 as the tracked error e falls). With `max_disagreement_usd` set, a planning day whose
+bill the members disagree on by more than that (sd over members, $) is dropped from the batch
+(MBPO's caution, as a filter: it never reaches the replay buffer, and is counted apart).
+
+Planning days are counted apart as in DAgger (`planning_days`, part of `simulated_days`);
+the ensemble, its data, its fits and its error records live in checkpoints, so a resumed run
+continues the same ensemble and the same schedule.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from ray.rllib.core.columns import Columns
+
+from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble, PlanningEnsemble
+from rllib_office.planning.schedule import ReverseSchedule
+from rllib_office.rl.mixing import PlanningRollouts
+from rllib_office.sim.env import OfficeEnv
+
+ENSEMBLE_DATA = "ensemble"  # the `data` of the planning settings that selects this mixer
+
+
+class EnsembleMixer:
+    """The online ensemble, the reverse schedule, and the planning days sampled (module doc)."""
+
+    def __init__(self, settings: dict[str, Any]) -> None:
+        """`settings`: `ensemble` (an EnsembleConfig as a dict), `max_ratio`, `error_high_usd`,
+        `error_low_usd`, `max_disagreement_usd` (None: keep every planning day)."""
+        self.online = OnlineEnsemble(EnsembleConfig.model_validate(settings["ensemble"]))
+        self.schedule = ReverseSchedule(
+            float(settings["max_ratio"]), float(settings["error_high_usd"]), float(settings["error_low_usd"])
+        )
+        spread = settings.get("max_disagreement_usd")
+        self.max_disagreement = None if spread is None else float(spread)
+        self.planning_days = 0
+        self.filtered_days = 0  # planning days dropped for the members' disagreement
+        self._rollouts = PlanningRollouts()
+
+    @property
+    def model(self) -> PlanningEnsemble | None:
+        return self.online.ensemble
+
+    @property
+    def ratio(self) -> float:
+        """M(e) at the latest tracked error (0 before one exists)."""
+        return self.schedule.ratio(self.online.tracked_error)
+
+    @property
+    def days_billed_outside_sac(self) -> int:
+        return 0  # the ensemble's data are SAC's own days
+
+    def before_iteration(self, real_days: int, iteration: int, env: OfficeEnv) -> list[dict[str, Any]]:
+        return []
+
+    def observe(self, points: np.ndarray, demand_wh: np.ndarray) -> None:
+        """This iteration's real days: into the ensemble's data (scored, then fit, when due)."""
+        self.online.add(points, demand_wh)
+
+    def sample(self, module: Any, real_days: int) -> dict[str, np.ndarray] | None:
+        """floor(M(e) T) planning transitions, less those the members disagree on."""
+        if self.model is None or real_days == 0:
+            return None
+        n = self.schedule.planning_days(self.online.tracked_error, real_days)
+        if n == 0:
+            return None
+        columns, points = self._rollouts.sample(module, self.model, n)
+        if self.max_disagreement is not None:
+            keep = self.model.cost_spread(self.online.office, points) <= self.max_disagreement
+            self.filtered_days += int((~keep).sum())
+            if not keep.any():
+                return None
+            columns = {k: v[keep] for k, v in columns.items()}
+        self.planning_days += len(columns[Columns.REWARDS])
+        return columns
+
+    def metrics(self) -> dict[str, float]:
+        """Result keys of the ensemble (rllib_office.rl.sac logs them each iteration)."""
+        out = {"fits": self.online.fits, "fit_days": self.online.fitted_days, "filtered_days": self.filtered_days}
+        if self.online.tracked_error is not None:
+            out["error_usd"] = self.online.tracked_error
+            out["constant_error_usd"] = self.online.errors[-1].constant_usd_per_day_mae
+        return out
+
+    def get_state(self) -> dict[str, Any]:
+        return {
+            "online": self.online.get_state(),
+            "planning_days": self.planning_days,
+            "filtered_days": self.filtered_days,
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self.online.set_state(state["online"])
+        self.planning_days = int(state["planning_days"])
+        self.filtered_days = int(state["filtered_days"])
+        self._rollouts = PlanningRollouts()
