@@ -36,7 +36,8 @@ anything with a `/` is a folder path. A sweep makes a missing named dataset firs
 
 COMMENTED = {  # section -> shipped YAMLs whose `field: value  # comment` lines explain fields
     "Experiments": ["experiments/sac_protocol", "experiments/online_sac", "experiments/pretrain_sac",
-                    "experiments/offline_online_sac", "experiments/dagger_sac"],
+                    "experiments/offline_online_sac", "experiments/dagger_sac",
+                    "experiments/reverse_dagger_sac"],
     "Sweeps": ["sweeps/paper_figure", "sweeps/pretrain_ablation", "sweeps/quickstart"],
     "Datasets": ["datasets/paper"],
     "Scenarios": ["scenarios/officelearn-2021", "scenarios/paper"],
@@ -57,7 +58,8 @@ def yaml_comments(section: str) -> dict[str, str]:
 
 SECTIONS = [  # (title, where the files are, the models to document)
     ("Experiments", "tune_configs/experiments/ (rllib-office train FILE)", "rllib_office.orchestration.experiment",
-     ["Experiment", "SACParams", "OnlineSchedule", "PretrainSchedule", "PlanningSchedule", "ScoreParams"]),
+     ["Experiment", "SACParams", "OnlineSchedule", "PretrainSchedule", "PlanningSchedule", "EnsembleSchedule",
+      "ScoreParams"]),
     ("Sweeps", "tune_configs/sweeps/ (rllib-office sweep NAME)", "rllib_office.orchestration.sweep_config",
      ["Sweep", "ExperimentRef", "Domain", "PretrainStage", "Resources"]),
     ("Datasets", "tune_configs/datasets/ (rllib-office dataset generate NAME)", "rllib_office.data.config",

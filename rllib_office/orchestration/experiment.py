@@ -137,7 +137,7 @@ class EnsembleSchedule(_Frozen):
     error_high_usd: float = Field(gt=0, allow_inf_nan=False, description="tracked error ($/day MAE) at or above which no planning days are added")
     error_low_usd: float = Field(ge=0, allow_inf_nan=False, description="tracked error ($/day MAE) at or below which max_ratio is reached")
     max_disagreement_usd: float | None = Field(
-        default=None, gt=0, allow_inf_nan=False,
+        gt=0, allow_inf_nan=False,
         description="drop planning days whose bill the members' sd exceeds ($); null keeps them all",
     )  # fmt: skip
 
