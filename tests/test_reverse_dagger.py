@@ -168,7 +168,8 @@ def reverse_run(ray_session, tmp_path_factory) -> tuple[Experiment, Path, dict]:
 def test_reverse_dagger_follows_the_schedule_from_its_tracked_error(reverse_run):
     exp, run, summary = reverse_run
     _check_schedule_and_ensemble(exp, run)
-    assert summary["real_days"] == exp.online.real_days and summary["planning_days"] == _results(run)[-1]["planning_days"]
+    assert summary["real_days"] == exp.online.real_days
+    assert summary["planning_days"] == _results(run)[-1]["planning_days"]
     ens = summary["planning_ensemble"]
     assert ens["fits"] == 1 + (exp.online.real_days - exp.ensemble.first_fit_days) // exp.ensemble.refit_every_days
     assert ens["fitted_days"] == exp.online.real_days

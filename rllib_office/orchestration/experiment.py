@@ -127,15 +127,23 @@ class PlanningSchedule(_Frozen):
 class EnsembleSchedule(_Frozen):
     """Reverse DAgger: the online planning ensemble and its reverse schedule (docs/method.md)."""
 
-    model: str = Field(description="each member's planning model config: a name in tune_configs/planning/ or a YAML path")
+    model: str = Field(description="each member's planning model config: a name in tune_configs/planning/ or a path")
     model_overrides: dict[str, Any] = Field(default_factory=dict, description="fields of that config to override")
     members: int = Field(ge=1, description="K: bootstrapped members, each fit on its own resample of the real days")
-    first_fit_days: int = Field(ge=2, description="real days before the first fit (a multiple of online.days_per_iteration)")
-    refit_every_days: int = Field(ge=1, description="N: refit on all real days so far every N more (a multiple of online.days_per_iteration)")
-    warm_start: bool = Field(description="a refit continues from each member's previous weights (else from a fresh init)")
-    max_ratio: float = Field(ge=0, allow_inf_nan=False, description="planning days per real day once the tracked error is at or below error_low_usd")
-    error_high_usd: float = Field(gt=0, allow_inf_nan=False, description="tracked error ($/day MAE) at or above which no planning days are added")
-    error_low_usd: float = Field(ge=0, allow_inf_nan=False, description="tracked error ($/day MAE) at or below which max_ratio is reached")
+    first_fit_days: int = Field(ge=2, description="real days before the first fit (a multiple of days_per_iteration)")
+    refit_every_days: int = Field(
+        ge=1, description="N: refit on all real days so far every N more (a multiple of days_per_iteration)"
+    )
+    warm_start: bool = Field(description="a refit continues from each member's last weights (else a fresh init)")
+    max_ratio: float = Field(
+        ge=0, allow_inf_nan=False, description="planning days per real day at a tracked error of error_low_usd or less"
+    )
+    error_high_usd: float = Field(
+        gt=0, allow_inf_nan=False, description="tracked error ($/day MAE) at or above which no planning days are added"
+    )
+    error_low_usd: float = Field(
+        ge=0, allow_inf_nan=False, description="tracked error ($/day MAE) at or below which max_ratio is reached"
+    )
     max_disagreement_usd: float | None = Field(
         gt=0, allow_inf_nan=False,
         description="drop planning days whose bill the members' sd exceeds ($); null keeps them all",
@@ -144,7 +152,8 @@ class EnsembleSchedule(_Frozen):
     @model_validator(mode="after")
     def _ramp(self) -> EnsembleSchedule:
         if self.error_low_usd >= self.error_high_usd:
-            raise ValueError(f"error_low_usd ({self.error_low_usd}) must be below error_high_usd ({self.error_high_usd})")
+            low, high = self.error_low_usd, self.error_high_usd
+            raise ValueError(f"error_low_usd ({low}) must be below error_high_usd ({high})")
         return self
 
 

@@ -162,7 +162,7 @@ class OnlineEnsemble:
         n = len(self.points)
         previous = self.ensemble.members if (self.ensemble is not None and self.config.warm_start) else None
         members = [
-            fit_member(self.config.member, self.points, self.demand, [self.fits + 1, k], None if previous is None else previous[k])
+            fit_member(self.config.member, self.points, self.demand, [self.fits + 1, k], previous and previous[k])
             for k in range(self.config.members)
         ]
         self.ensemble = PlanningEnsemble(members)
@@ -231,7 +231,8 @@ def fit_member(
             if start is not None:
                 model.load_state_dict(copy.deepcopy(start.state_dict()))
             model.set_statistics(points[bag], demand[bag])
-            tensors = [torch.as_tensor(a, dtype=torch.float32) for a in (points[bag], demand[bag], points[out], demand[out])]
+            arrays = (points[bag], demand[bag], points[out], demand[out])
+            tensors = [torch.as_tensor(a, dtype=torch.float32) for a in arrays]
             best_epoch, epochs, best_loss = _train(model, member_config, *tensors)
         finally:
             torch.set_num_threads(threads)

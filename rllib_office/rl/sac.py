@@ -42,8 +42,8 @@ from ray.rllib.utils.metrics import (
 )
 
 from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
-from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
 from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
+from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
 from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer
 from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.registration import register as register_envs
