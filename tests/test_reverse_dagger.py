@@ -23,6 +23,9 @@ from rllib_office.orchestration.experiment import Experiment, load_experiment
 from rllib_office.planning.ensemble import OnlineEnsemble, PlanningEnsemble
 from rllib_office.planning.fit import prediction_errors, random_days
 from rllib_office.planning.schedule import ReverseSchedule
+from rllib_office.planning.screen import ScreenRule
+from rllib_office.sim.baselines import tou_points
+from rllib_office.sim.scenario import load_scenario
 
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiments"
 SMOKE = EXPERIMENTS / "reverse_dagger_sac_smoke.yaml"
@@ -100,6 +103,19 @@ def test_reverse_schedule_rises_as_the_error_falls():
     ratios = [s.ratio(e) for e in errors]
     assert ratios[0] == 0 and ratios[-1] == 3.0 and all(b >= a for a, b in zip(ratios, ratios[1:], strict=False))
     assert s.planning_days(12.0, 10) == math.floor(3.0 * (40 - 12) / 35 * 10)  # floor(M T), not floor(M) T
+
+
+def test_screen_rule_is_pessimistic_against_tou():
+    """A candidate passes when mean + kappa sd of (its bill - TOU's), member by member, is <= 0;
+    the first that passes is deployed, else the deterministic action if it passes, else TOU."""
+    rule = ScreenRule(candidates=3, kappa=1.0)
+    tou = np.array([80.0, 82.0])  # two members' bills of TOU's points
+    costs = np.array([[79.0, 70.0, 60.0], [85.0, 76.0, 64.0]])  # D: (-1, 3), (-10, -6), (-20, -18)
+    np.testing.assert_allclose(rule.bounds(costs, tou), [1.0 + 2.0, -8.0 + 2.0, -19.0 + 1.0])
+    assert rule.choose(rule.bounds(costs, tou), 5.0) == ("candidate", 1)  # not 0: it failed
+    assert rule.choose(np.array([0.5, 2.0, 1e-9]), -1.0) == ("deterministic", -1)
+    assert rule.choose(np.array([0.5]), 0.1) == ("tou", -1)
+    assert rule.choose(np.array([0.5, 0.0]), 3.0) == ("candidate", 1)  # <= 0 passes
 
 
 @pytest.mark.parametrize(
@@ -201,10 +217,47 @@ def test_disagreement_filter_drops_planning_days(ray_session, tmp_path):
     assert last["planning_days"] == 0 == last["simulated_days"] and last["planning_days_filtered"] > 0
 
 
+def _check_screening(exp: Experiment, run: Path) -> list[dict]:
+    """Every real day from the first fit on went through the screen, once; the day table holds the
+    points the screen chose, and a chosen candidate passed it (a failed one is never deployed)."""
+    records = json.loads((run / "planning_ensemble" / "screening.json").read_text())
+    assert [r["day"] for r in records] == list(range(exp.ensemble.first_fit_days, exp.online.real_days))
+    days = pd.read_parquet(run / "days.parquet")
+    tou = tou_points(load_scenario(exp.scenario))
+    for r in records:
+        np.testing.assert_array_equal(days["points"][r["day"]], r["points"])  # what was deployed
+        bounds = np.asarray(r["bounds_usd"])  # each candidate's, then the deterministic action's
+        assert r["failed"] == int((bounds[:-1] > 0).sum())
+        if r["deployed"] == "candidate":  # the first candidate that passed, and it did pass
+            assert np.all(bounds[: r["index"]] > 0) and bounds[r["index"]] <= 0
+        if r["deployed"] == "candidate":
+            assert r["bound_usd"] <= 0 and r["failed"] >= r["index"]  # the ones drawn before it failed
+        elif r["deployed"] == "deterministic":
+            assert r["bound_usd"] <= 0 and r["failed"] == r["candidates"]
+        else:
+            assert r["deployed"] == "tou" and r["failed"] == r["candidates"]
+            np.testing.assert_allclose(r["points"], tou)
+    last = _results(run)[-1]
+    assert last["screened_days"] == len(records)
+    assert last["screened_out_candidates"] == sum(r["failed"] for r in records)
+    return records
+
+
+def test_screened_exploration_deploys_only_candidates_that_pass(ray_session, tmp_path):
+    from rllib_office.orchestration.runs import run_experiment
+
+    exp = load_experiment(SMOKE, {"online": {"real_days": 100}, "ensemble": {"screen_candidates": 4}})
+    run_experiment(exp, tmp_path / "run", progress=False)
+    records = _check_screening(exp, tmp_path / "run")
+    assert sum(r["failed"] for r in records) > 0, "nothing was screened out: the test saw no failing candidate"
+    _check_schedule_and_ensemble(exp, tmp_path / "run")
+
+
 def test_resume_after_kill_continues_the_ensemble_and_the_schedule(tmp_path):
     run = tmp_path / "run"
     cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(SMOKE), "--out", str(run), "--num-cpus", "2",
-           "--set", "online.checkpoint_every_iterations=1", "--set", "online.real_days=200"]  # fmt: skip
+           "--set", "online.checkpoint_every_iterations=1", "--set", "online.real_days=200",
+           "--set", "ensemble.screen_candidates=4"]  # fmt: skip
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
     own_session.kill_once_restorable(cmd, env, run, checkpoint_every=3)  # past the first fits
     assert not (run / "summary.json").exists()
@@ -216,5 +269,6 @@ def test_resume_after_kill_continues_the_ensemble_and_the_schedule(tmp_path):
     resumed = [r for r in read_results(path) if r["iterations_since_restore"] < r["training_iteration"]]
     assert resumed, "the second session started from day 0, not from a checkpoint"
     assert resumed[0]["planning_fits"] > 0  # the restored ensemble, not a fresh one
-    exp = load_experiment(SMOKE, {"online": {"real_days": 200}})
+    exp = load_experiment(SMOKE, {"online": {"real_days": 200}, "ensemble": {"screen_candidates": 4}})
     _check_schedule_and_ensemble(exp, run)  # records cover every day once: the ensemble continued
+    _check_screening(exp, run)  # ... and so does the screening, its records and its count

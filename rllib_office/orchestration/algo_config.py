@@ -87,6 +87,8 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
             "error_high_usd": e.error_high_usd,
             "error_low_usd": e.error_low_usd,
             "max_disagreement_usd": e.max_disagreement_usd,
+            "screen_candidates": e.screen_candidates,
+            "screen_kappa": e.screen_kappa,
         }
         cfg = cfg.training(planning=settings)
     return cfg

@@ -148,6 +148,12 @@ class EnsembleSchedule(_Frozen):
         gt=0, allow_inf_nan=False,
         description="drop planning days whose bill the members' sd exceeds ($); null keeps them all",
     )  # fmt: skip
+    screen_candidates: int | None = Field(
+        ge=1, description="exploratory candidates drawn per real day and screened by the ensemble; null: no screening"
+    )
+    screen_kappa: float = Field(
+        ge=0, allow_inf_nan=False, description="a candidate passes if mean + kappa sd of its bill minus TOU's is <= 0"
+    )
 
     @model_validator(mode="after")
     def _ramp(self) -> EnsembleSchedule:

@@ -24,10 +24,12 @@ from ray.rllib.core.columns import Columns
 
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble, PlanningEnsemble
 from rllib_office.planning.schedule import ReverseSchedule
+from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_TOU, ScreenRule
 from rllib_office.rl.mixing import PlanningRollouts
 from rllib_office.sim.env import OfficeEnv
 
 ENSEMBLE_DATA = "ensemble"  # the `data` of the planning settings that selects this mixer
+SCREENING_FILE = "screening.json"  # the screened days' records, beside the saved ensemble
 
 
 class EnsembleMixer:
@@ -35,7 +37,8 @@ class EnsembleMixer:
 
     def __init__(self, settings: dict[str, Any]) -> None:
         """`settings`: `ensemble` (an EnsembleConfig as a dict), `max_ratio`, `error_high_usd`,
-        `error_low_usd`, `max_disagreement_usd` (None: keep every planning day)."""
+        `error_low_usd`, `max_disagreement_usd` (None: keep every planning day), `screen_candidates`
+        (None: no screening) and `screen_kappa` (planning.screen.ScreenRule)."""
         self.online = OnlineEnsemble(EnsembleConfig.model_validate(settings["ensemble"]))
         self.schedule = ReverseSchedule(
             float(settings["max_ratio"]), float(settings["error_high_usd"]), float(settings["error_low_usd"])
@@ -45,6 +48,35 @@ class EnsembleMixer:
         self.planning_days = 0
         self.filtered_days = 0  # planning days dropped for the members' disagreement
         self._rollouts = PlanningRollouts()
+        c = settings.get("screen_candidates")
+        self.screen_rule = None if c is None else ScreenRule(int(c), float(settings["screen_kappa"]))
+        self.screened: list[dict[str, Any]] = []  # one record per screened real day
+        self.screened_out = 0  # candidates that failed the screen (never deployed)
+
+    @property
+    def screens(self) -> bool:
+        """Whether real days of exploring iterations are screened now (a rule and an ensemble)."""
+        return self.screen_rule is not None and self.model is not None
+
+    def screen(self, day: int, candidates: np.ndarray, deterministic: np.ndarray, tou: np.ndarray) -> np.ndarray:
+        """The action to deploy on real day `day`, of the candidate actions (C, 10), the
+        deterministic policy's and TOU's (planning.screen's rule); the day's record is kept."""
+        rule, office = self.screen_rule, self.online.office
+        actions = np.vstack([candidates, deterministic, tou])
+        points = office.points_from_action(actions)
+        costs = np.stack([office.outcome(points, d).cost_usd for d in self.model.predict_all(points)])
+        c = len(candidates)
+        bounds = rule.bounds(costs[:, : c + 1], costs[:, c + 1])
+        kind, index = rule.choose(bounds[:c], float(bounds[c]))
+        row = {DEPLOYED_CANDIDATE: index, DEPLOYED_TOU: c + 1}.get(kind, c)
+        failed = int((bounds[:c] > 0).sum())
+        self.screened_out += failed
+        self.screened.append(
+            {"day": int(day), "deployed": kind, "index": index, "candidates": c, "failed": failed,
+             "bound_usd": 0.0 if kind == DEPLOYED_TOU else float(bounds[row]), "points": points[row].tolist(),
+             "bounds_usd": [float(b) for b in bounds[: c + 1]]}
+        )  # fmt: skip
+        return actions[row]
 
     @property
     def model(self) -> PlanningEnsemble | None:
@@ -86,6 +118,9 @@ class EnsembleMixer:
     def metrics(self) -> dict[str, float]:
         """Result keys of the ensemble (rllib_office.rl.sac logs them each iteration)."""
         out = {"fits": self.online.fits, "fit_days": self.online.fitted_days, "filtered_days": self.filtered_days}
+        if self.screen_rule is not None:
+            out["screened_days"] = len(self.screened)
+            out["screened_out"] = self.screened_out
         if self.online.tracked_error is not None:
             out["error_usd"] = self.online.tracked_error
             out["constant_error_usd"] = self.online.errors[-1].constant_usd_per_day_mae
@@ -96,10 +131,23 @@ class EnsembleMixer:
             "online": self.online.get_state(),
             "planning_days": self.planning_days,
             "filtered_days": self.filtered_days,
+            "screened": [dict(r) for r in self.screened],
+            "screened_out": self.screened_out,
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
         self.online.set_state(state["online"])
         self.planning_days = int(state["planning_days"])
         self.filtered_days = int(state["filtered_days"])
+        self.screened = [dict(r) for r in state["screened"]]
+        self.screened_out = int(state["screened_out"])
         self._rollouts = PlanningRollouts()
+
+    def save(self, folder: Any) -> None:
+        """The ensemble (OnlineEnsemble.save) and, when screening, the screened days' records."""
+        import json
+        from pathlib import Path
+
+        folder = self.online.save(folder)
+        if self.screen_rule is not None:
+            (Path(folder) / SCREENING_FILE).write_text(json.dumps(self.screened))

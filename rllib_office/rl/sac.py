@@ -44,10 +44,11 @@ from ray.rllib.utils.metrics import (
 from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
 from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
-from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer
+from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer, _explore
 from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.registration import register as register_envs
 from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
+from rllib_office.sim.baselines import tou_action
 
 # Result keys of the suite (beside RLlib's): real days deployed and simulated days trained on.
 REAL_DAYS = "real_days"
@@ -65,12 +66,16 @@ PLANNING_CONSTANT_ERROR = "planning_constant_error_usd_per_day"
 PLANNING_FITS = "planning_fits"
 PLANNING_FIT_DAYS = "planning_fit_days"
 PLANNING_FILTERED = "planning_days_filtered"
+SCREENED_DAYS = "screened_days"  # real days deployed through the model's screen (planning.screen)
+SCREENED_OUT = "screened_out_candidates"  # exploratory candidates that failed it (never deployed)
 _ENSEMBLE_METRICS = {
     "error_usd": PLANNING_ERROR,
     "constant_error_usd": PLANNING_CONSTANT_ERROR,
     "fits": PLANNING_FITS,
     "fit_days": PLANNING_FIT_DAYS,
     "filtered_days": PLANNING_FILTERED,
+    "screened_days": SCREENED_DAYS,
+    "screened_out": SCREENED_OUT,
 }
 EVAL_COST = "eval_cost_usd_per_day"
 DEPLOYED_COST = "deployed_cost_usd_per_day"
@@ -190,6 +195,8 @@ class OfficeSAC(SAC):
         self._update_credit = 0.0
         self._simulated_days = 0
         self._eval_env: gym.Env | None = None
+        self._screen_env: gym.Env | None = None  # the driver's copy of the office for screened days
+        self._screen_obs: np.ndarray | None = None
         self.mixer = _mixer(self.config.planning) if self.config.planning else None
         if self.config.initial_weights:
             self.load_module_weights(self.config.initial_weights)
@@ -256,11 +263,15 @@ class OfficeSAC(SAC):
         if self.mixer is not None:  # the planning model's data days and its fit, when due
             for row in self.mixer.before_iteration(self._real_days(), self.iteration, self._target_env()):
                 self.day_log.append(**row)
+        screened = None
         with self.metrics.log_time((TIMERS, ENV_RUNNER_SAMPLING_TIMER)):
-            episodes, env_runner_results = self._sample_days()
-        self.metrics.aggregate(env_runner_results, key=ENV_RUNNER_RESULTS)
+            if self._screens_now():  # Reverse DAgger's model-screened exploration: the driver deploys
+                screened = self._deploy_screened()
+            else:
+                episodes, env_runner_results = self._sample_days()
+                self.metrics.aggregate(env_runner_results, key=ENV_RUNNER_RESULTS)
         with self.metrics.log_time((TIMERS, REPLAY_BUFFER_ADD_DATA_TIMER)):
-            columns, costs = self._record_days(episodes)
+            columns, costs = screened if screened is not None else self._record_days(episodes)
             self.local_replay_buffer.add(columns)
         new_days = len(costs)
         if costs:
@@ -300,6 +311,54 @@ class OfficeSAC(SAC):
             return local.sample(explore=False), [local.get_metrics()]
         out = runners.foreach_env_runner(lambda w: (w.sample(explore=False), w.get_metrics()), local_env_runner=False)
         return [ep for episodes, _ in out for ep in episodes], [m for _, m in out]
+
+    def _screens_now(self) -> bool:
+        """Real days are screened in exploring iterations once the ensemble exists (and a rule is set)."""
+        cfg = self.config
+        exploring = self._real_days() < cfg.learning_starts_days or self.iteration % cfg.explore_every_iterations == 0
+        return isinstance(self.mixer, EnsembleMixer) and self.mixer.screens and exploring
+
+    def _deploy_screened(self) -> tuple[dict[str, np.ndarray], list[float]]:
+        """This iteration's real days, each chosen by the model's screen (EnsembleMixer.screen) among
+        `screen_candidates` draws of the exploration policy, and deployed by the driver on its own
+        copy of the target office (the env runners sit these iterations out: they cannot ask the
+        ensemble). Same rows, transitions and ensemble data as env-runner days."""
+        cfg = self.config
+        if self._screen_env is None:
+            self._screen_env = gym.make(cfg.env, **dict(cfg.env_config)).unwrapped
+            self._screen_obs = self._screen_env.reset(seed=cfg.seed)[0]
+        env, rule = self._screen_env, self.mixer.screen_rule
+        tou = tou_action(env.scenario).astype(np.float32)
+        names = (Columns.OBS, Columns.ACTIONS, Columns.REWARDS, Columns.NEXT_OBS, Columns.TERMINATEDS)
+        out: dict[str, list[Any]] = {k: [] for k in names}
+        costs, points, demand = [], [], []
+        for _ in range(cfg.num_envs_per_env_runner * max(1, cfg.num_env_runners)):
+            obs = self._screen_obs
+            candidates = _explore(self.module, np.repeat(obs[None], rule.candidates, axis=0), env.action_space)
+            deterministic = np.clip(self.deterministic_actions(obs)[0], -1.0, 1.0).astype(np.float32)
+            action = self.mixer.screen(self._real_days(), candidates, deterministic, tou)
+            next_obs, reward, terminated, truncated, info = env.step(action)
+            for k, v in zip(names, (obs, action, reward, next_obs, terminated), strict=True):
+                out[k].append(v)
+            self.day_log.append(**day_row(self._real_days(), self.iteration, info, reward))
+            costs.append(float(info["cost_usd"]))
+            points.append(info["points"])
+            demand.append(info["demand_wh"])
+            self._screen_obs = env.reset()[0] if terminated or truncated else next_obs
+        self.mixer.observe(np.stack(points), np.stack(demand))
+        # RLlib counts an iteration's sampled steps from the env runners' metrics (an iteration
+        # repeats training_step until min_sample_timesteps_per_iteration): count these days there.
+        runner = self.env_runner_group.local_env_runner
+        runner._increase_sampled_metrics(len(costs), len(costs))
+        self.metrics.aggregate([runner.get_metrics()], key=ENV_RUNNER_RESULTS)
+        columns = {
+            Columns.OBS: np.stack(out[Columns.OBS]).astype(np.float32),
+            Columns.ACTIONS: np.stack(out[Columns.ACTIONS]).astype(np.float32),
+            Columns.REWARDS: np.asarray(out[Columns.REWARDS], np.float32),
+            Columns.NEXT_OBS: np.stack(out[Columns.NEXT_OBS]).astype(np.float32),
+            Columns.TERMINATEDS: np.asarray(out[Columns.TERMINATEDS], np.bool_),
+        }
+        return columns, costs
 
     def _add_planning_days(self, real_days: int) -> int:
         """The mixer's planning days for this iteration's real days, into the replay buffer."""
@@ -364,6 +423,11 @@ class OfficeSAC(SAC):
                 demand.append(info["demand_wh"])
         if self.mixer is not None and points:
             self.mixer.observe(np.stack(points), np.stack(demand))
+        # RLlib counts an iteration's sampled steps from the env runners' metrics (an iteration
+        # repeats training_step until min_sample_timesteps_per_iteration): count these days there.
+        runner = self.env_runner_group.local_env_runner
+        runner._increase_sampled_metrics(len(costs), len(costs))
+        self.metrics.aggregate([runner.get_metrics()], key=ENV_RUNNER_RESULTS)
         columns = {
             Columns.OBS: np.stack(obs),
             Columns.ACTIONS: np.stack(actions),
@@ -423,7 +487,7 @@ class OfficeSAC(SAC):
         }
         (Path(checkpoint_dir) / COUNTS_FILE).write_text(json.dumps(counts))
         if isinstance(self.mixer, EnsembleMixer):
-            self.mixer.online.save(Path(checkpoint_dir) / ENSEMBLE_DIR)
+            self.mixer.save(Path(checkpoint_dir) / ENSEMBLE_DIR)
         elif self.mixer is not None and self.mixer.model is not None:
             self.mixer.model.save(Path(checkpoint_dir) / PLANNING_DIR)
 

@@ -17,5 +17,7 @@ ensemble:
   error_high_usd: 25.0          # tracked $/day MAE at or above which no planning days are added
   error_low_usd: 10.0           # tracked $/day MAE at or below which max_ratio is reached
   max_disagreement_usd: null    # drop planning days whose bill the members' sd exceeds ($); null keeps them all
+  screen_candidates: null       # exploratory candidates per real day screened by the ensemble; null: deploy the exploration policy's draw
+  screen_kappa: 1.0             # a candidate passes if mean + kappa sd (over members) of its bill minus TOU's is <= 0
 online:
   real_days: 2000
