@@ -148,7 +148,7 @@ class PlanningRollouts:
             self._envs.append(env)
             self._obs.append(env.reset()[0])
         obs = np.stack(self._obs[:n])
-        actions = _explore(module, obs, self._envs[0].action_space)
+        actions = explore_actions(module, obs, self._envs[0].action_space)
         rewards, next_obs, terminateds = np.empty(n, np.float32), np.empty_like(obs), np.empty(n, np.bool_)
         points = np.empty((n, HOURS))
         for k, (env, action) in enumerate(zip(self._envs[:n], actions, strict=True)):
@@ -165,7 +165,7 @@ class PlanningRollouts:
         return columns, points
 
 
-def _explore(module: Any, obs: np.ndarray, space: gym.spaces.Box) -> np.ndarray:
+def explore_actions(module: Any, obs: np.ndarray, space: gym.spaces.Box) -> np.ndarray:
     """Actions of the module's exploration policy (a sample of its action distribution)."""
     with torch.no_grad():
         out = module.forward_exploration({Columns.OBS: torch.as_tensor(obs, dtype=torch.float32)})

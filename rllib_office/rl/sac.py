@@ -44,7 +44,7 @@ from ray.rllib.utils.metrics import (
 from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
 from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
-from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer, _explore
+from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer, explore_actions
 from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.registration import register as register_envs
 from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
@@ -334,7 +334,7 @@ class OfficeSAC(SAC):
         costs, points, demand = [], [], []
         for _ in range(cfg.num_envs_per_env_runner * max(1, cfg.num_env_runners)):
             obs = self._screen_obs
-            candidates = _explore(self.module, np.repeat(obs[None], rule.candidates, axis=0), env.action_space)
+            candidates = explore_actions(self.module, np.repeat(obs[None], rule.candidates, axis=0), env.action_space)
             deterministic = np.clip(self.deterministic_actions(obs)[0], -1.0, 1.0).astype(np.float32)
             action = self.mixer.screen(self._real_days(), candidates, deterministic, tou)
             next_obs, reward, terminated, truncated, info = env.step(action)
