@@ -42,6 +42,14 @@ def run(cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.Compl
     return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
 
 
+# The kill tests keep every checkpoint. Tune 2.60 deletes a trial's oldest kept checkpoint when a
+# new one registers and saves its experiment state (what a restore reads) a moment later; a kill in
+# between leaves a state naming a deleted checkpoint, and the restore fails ("Could not recover
+# from checkpoint as it does not exist on storage anymore", seen once in a clean clone with
+# checkpoints_to_keep 2 and one checkpoint per iteration). That is Tune's race, not the suite's.
+KEEP_ALL = 1_000
+
+
 def saved_trials(experiment: Path) -> list[dict]:
     """What Tune's last saved experiment state (throttled; TUNE_GLOBAL_CHECKPOINT_S) says of each
     trial: {"status", "iteration"}. Read from the state's content, not from file times: a restore

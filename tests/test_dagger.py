@@ -110,7 +110,7 @@ def test_resume_after_kill_continues_the_schedule(tmp_path):
     run = tmp_path / "run"
     cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "dagger_sac_smoke.yaml"),
            "--out", str(run), "--num-cpus", "2", "--set", "online.checkpoint_every_iterations=1",
-           "--set", "online.real_days=250"]  # fmt: skip
+           "--set", "online.real_days=250", "--set", f"online.checkpoints_to_keep={own_session.KEEP_ALL}"]  # fmt: skip
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
     own_session.kill_once_restorable(cmd, env, run, checkpoint_every=1)
     assert not (run / "summary.json").exists()

@@ -149,7 +149,16 @@ def _rows(trial_dir: Path) -> list[dict]:
 
 def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_path):
     days, every = 1000, 3  # trial 2 runs ~100 iterations: the poll sees it mid-run even on a fast machine
-    sweep = _sweep_file(tmp_path, overrides={"online": {"real_days": days, "checkpoint_every_iterations": every}})
+    sweep = _sweep_file(
+        tmp_path,
+        overrides={
+            "online": {
+                "real_days": days,
+                "checkpoint_every_iterations": every,
+                "checkpoints_to_keep": own_session.KEEP_ALL,
+            }
+        },
+    )
     out = tmp_path / "exp"
     cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(sweep), "--out", str(out), "--num-cpus", "2"]
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second

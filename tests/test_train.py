@@ -163,6 +163,8 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
         "online.real_days=400",
         "--set",
         "online.checkpoint_every_iterations=4",
+        "--set",
+        f"online.checkpoints_to_keep={own_session.KEEP_ALL}",
     ]
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
     own_session.kill_once_restorable(cmd, env, run, checkpoint_every=4)
