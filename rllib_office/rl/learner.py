@@ -5,9 +5,9 @@ minibatches per call (one call per training iteration, the cheap path), so the t
 updated after each minibatch's step instead: the classic SAC schedule, tau per gradient step.
 
 A critic warm-up (`actor_starts_days`): until the run has that many real days, the policy's
-optimizer does not step (the critics and the temperature do). A fine-tuned controller's critics
-were fit on simulated days; letting them first fit the target office keeps the pretrained
-policy from following their early errors.
+optimizer does not step (the critics and the temperature do). The idea: a fine-tuned controller's
+critics, fit on simulated days, first fit the target office. Measured on the quickstart it made
+the fine-tuning rise worse, not better (docs/quickstart.md); it is off (0) by default.
 """
 
 from __future__ import annotations
@@ -41,12 +41,21 @@ class OfficeSACTorchLearner(SACTorchLearner):
                     main += [p.data for p in main_net.parameters()]
                     target += [p.data for p in target_net.parameters()]
                 self._polyak.append((main, target, self.config.get_config_for_module(module_id).tau))
+        # The policy optimizers' parameters, which the critic warm-up leaves unstepped.
+        self._policy_params = {
+            pid
+            for module_id in self._module_optimizers
+            for name, optim in self.get_optimizers_for_module(module_id)
+            if name == POLICY_OPTIMIZER
+            for pid in self.filter_param_dict_for_optimizer(self._params, optim)
+        }
+        self._actor_frozen = False
 
     @override(SACTorchLearner)
     def update(self, *args: Any, timesteps: dict[str, Any] | None = None, **kwargs: Any) -> Any:
         # The algorithm passes the run's real days with every call (OfficeSAC._learn).
         days = int((timesteps or {}).get(NUM_ENV_STEPS_SAMPLED_LIFETIME, 0))
-        self._actor_frozen = days < getattr(self.config, "actor_starts_days", 0)
+        self._actor_frozen = days < self.config.actor_starts_days
         return super().update(*args, timesteps=timesteps, **kwargs)
 
     @override(SACTorchLearner)
@@ -76,16 +85,9 @@ class OfficeSACTorchLearner(SACTorchLearner):
         schedule or a grad scaler, RLlib's own path runs (a norm that overflows on finite values
         takes it too: the same result, slower).
         """
-        if getattr(self, "_actor_frozen", False):  # critic warm-up: the policy's optimizer skips
-            frozen = {
-                pid
-                for module_id in self._module_optimizers
-                for name, optim in self.get_optimizers_for_module(module_id)
-                if name == POLICY_OPTIMIZER
-                for pid in self.filter_param_dict_for_optimizer(self._params, optim)
-            }
-            gradients_dict = {pid: g for pid, g in gradients_dict.items() if pid not in frozen}
-            for pid in frozen:
+        if self._actor_frozen:  # critic warm-up: the policy's optimizer skips its step
+            gradients_dict = {pid: g for pid, g in gradients_dict.items() if pid not in self._policy_params}
+            for pid in self._policy_params:
                 self._params[pid].grad = None  # Adam leaves a parameter without a gradient as it is
         grads = list(gradients_dict.values())
         if (
