@@ -67,6 +67,14 @@ class TransitionReplayBuffer:
         idx = (start + np.arange(self._size)) % self.capacity
         return {k: v[idx] for k, v in self._data.items()}
 
+    def rng_state(self) -> dict[str, Any]:
+        """The sampler's state alone: what a checkpoint needs of a buffer that is read again from
+        its dataset (the offline replay) rather than saved row by row."""
+        return self._rng.bit_generator.state
+
+    def set_rng_state(self, state: dict[str, Any]) -> None:
+        self._rng.bit_generator.state = state
+
     def get_state(self) -> dict[str, Any]:
         return {
             "data": {k: v[: self._size].copy() for k, v in self._data.items()},
@@ -83,6 +91,23 @@ class TransitionReplayBuffer:
             self._data[k][:size] = v
         self._next, self._size = int(state["next"]), size
         self._rng.bit_generator.state = state["rng"]
+
+
+def blended_sample(
+    real: TransitionReplayBuffer, offline: TransitionReplayBuffer, batches: int, batch_size: int, fraction: float
+) -> dict[str, np.ndarray]:
+    """`batches` minibatches in a row, each `batch_size` rows of which round(fraction x batch_size)
+    come from `offline` and the rest from `real` (RLPD's symmetric sampling at 0.5): the learner
+    takes the minibatches in order, so every update sees the same blend."""
+    k = int(round(fraction * batch_size))
+    parts = [(real, batch_size - k), (offline, k)]
+    drawn = [(buf.sample(batches * n), n) for buf, n in parts if n]
+    return {
+        key: np.concatenate([cols[key].reshape(batches, n, *cols[key].shape[1:]) for cols, n in drawn], axis=1).reshape(
+            batches * batch_size, *drawn[0][0][key].shape[1:]
+        )
+        for key in TRANSITION_COLUMNS
+    }
 
 
 def learner_batch(columns: dict[str, np.ndarray], module_id: str = DEFAULT_MODULE_ID) -> MultiAgentBatch:

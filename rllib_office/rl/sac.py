@@ -46,8 +46,9 @@ from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
 from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer, explore_actions
 from rllib_office.rl.module import SACMLPTorchRLModule
+from rllib_office.rl.offline_input import read_transitions
 from rllib_office.rl.registration import register as register_envs
-from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
+from rllib_office.rl.replay import TransitionReplayBuffer, blended_sample, learner_batch
 from rllib_office.sim.baselines import tou_action
 
 # Result keys of the suite (beside RLlib's): real days deployed and simulated days trained on.
@@ -112,6 +113,9 @@ class OfficeSACConfig(SACConfig):
         # DAgger blending (rllib_office.rl.mixing.PlanningMixer's settings, or with data "ensemble"
         # Reverse DAgger's, rllib_office.rl.ensemble_mixing.EnsembleMixer); None: plain SAC.
         self.planning: dict[str, Any] | None = None
+        # Balanced replay ({"input": [dataset folders], "fraction": f}): f of each online update's
+        # batch is drawn from these offline transitions, the rest from the real days; None: real only.
+        self.offline_replay: dict[str, Any] | None = None
 
     @override(SACConfig)
     def training(
@@ -130,6 +134,7 @@ class OfficeSACConfig(SACConfig):
         eval_env_id: str = NotProvided,
         eval_env_config: dict[str, Any] = NotProvided,
         planning: dict[str, Any] | None = NotProvided,
+        offline_replay: dict[str, Any] | None = NotProvided,
         **kwargs: Any,
     ) -> OfficeSACConfig:
         super().training(**kwargs)
@@ -147,6 +152,7 @@ class OfficeSACConfig(SACConfig):
             "eval_env_id": eval_env_id,
             "eval_env_config": eval_env_config,
             "planning": planning,
+            "offline_replay": offline_replay,
         }
         for key, value in given.items():
             if value is not NotProvided:
@@ -179,6 +185,9 @@ class OfficeSACConfig(SACConfig):
             self._value_error("eval_every_days and eval_days must be >= 1")
         if self.explore_every_iterations < 1:
             self._value_error(f"explore_every_iterations must be >= 1 (got {self.explore_every_iterations})")
+        if self.offline_replay is not None and not 0 <= self.offline_replay.get("fraction", -1) < 1:
+            got = self.offline_replay.get("fraction")
+            self._value_error(f"offline_replay['fraction'] must be in [0, 1) (got {got!r})")
         sources = (*DATA_SOURCES, ENSEMBLE_DATA)
         if self.planning is not None and self.planning.get("data") not in sources:
             self._value_error(f"planning['data'] must be one of {sources} (got {self.planning.get('data')!r})")
@@ -203,6 +212,7 @@ class OfficeSAC(SAC):
         self._screen_env: gym.Env | None = None  # the driver's copy of the office for screened days
         self._screen_obs: np.ndarray | None = None
         self.mixer = _mixer(self.config.planning) if self.config.planning else None
+        self.offline_replay_buffer = self._offline_replay_buffer()
         if self.config.initial_weights:
             self.load_module_weights(self.config.initial_weights)
 
@@ -213,6 +223,24 @@ class OfficeSAC(SAC):
             return None
         capacity = int(self.config.replay_buffer_config.get("capacity", 1_000_000))
         return TransitionReplayBuffer(capacity, seed=self.config.seed or 0)
+
+    def _offline_replay_buffer(self) -> TransitionReplayBuffer | None:
+        """The offline transitions of balanced replay, read once (`offline_replay`), or None."""
+        settings = self.config.offline_replay
+        if not settings or settings["fraction"] == 0:
+            return None
+        columns = read_transitions(settings["input"])
+        # Its own sampler stream, so blending leaves the real-day draws' sequence unchanged.
+        buffer = TransitionReplayBuffer(len(columns[Columns.REWARDS]), seed=(self.config.seed or 0) + 1)
+        buffer.add(columns)
+        return buffer
+
+    def _replay_sample(self, n_updates: int, batch_size: int) -> dict[str, np.ndarray]:
+        """The rows of n_updates minibatches: real days only, or blended with the offline data."""
+        if self.offline_replay_buffer is None:
+            return self.local_replay_buffer.sample(n_updates * batch_size)
+        fraction = self.config.offline_replay["fraction"]
+        return blended_sample(self.local_replay_buffer, self.offline_replay_buffer, n_updates, batch_size, fraction)
 
     # -- weights -----------------------------------------------------------------------------
     @override(SAC)
@@ -289,7 +317,7 @@ class OfficeSAC(SAC):
             if n_updates:
                 batch_size = self.config.train_batch_size_per_learner
                 with self.metrics.log_time((TIMERS, REPLAY_BUFFER_SAMPLE_TIMER)):
-                    batch = learner_batch(self.local_replay_buffer.sample(n_updates * batch_size))
+                    batch = learner_batch(self._replay_sample(n_updates, batch_size))
                 self._learn(batch, batch_size)
                 with self.metrics.log_time((TIMERS, SYNCH_WORKER_WEIGHTS_TIMER)):
                     self.env_runner_group.sync_weights(
@@ -506,6 +534,7 @@ class OfficeSAC(SAC):
             "simulated_days": self._simulated_days,
             "replay": self.local_replay_buffer.get_state() if self.local_replay_buffer else None,
             "mixer": self.mixer.get_state() if self.mixer else None,
+            "offline_replay_rng": self.offline_replay_buffer.rng_state() if self.offline_replay_buffer else None,
         }
         return state
 
@@ -523,6 +552,8 @@ class OfficeSAC(SAC):
             self.local_replay_buffer.set_state(office["replay"])
         if office.get("mixer") is not None and self.mixer is not None:
             self.mixer.set_state(office["mixer"])
+        if office.get("offline_replay_rng") is not None and self.offline_replay_buffer is not None:
+            self.offline_replay_buffer.set_rng_state(office["offline_replay_rng"])
 
 
 def _mixer(settings: dict[str, Any]) -> PlanningMixer | EnsembleMixer:

@@ -15,3 +15,4 @@ online:
   checkpoint_every_iterations: 20
   explore_every_iterations: 1   # 1: the stochastic policy every day (RLlib's SAC); k: every k-th iteration, deterministic otherwise
   checkpoints_to_keep: 2         # older ones are deleted (a 4,000-day run kept 104 MB of them)
+  offline_fraction: 0.0          # share of each update's batch from the pretraining's dataset (kinds with init_from; RLPD: 0.5)

@@ -88,6 +88,10 @@ class OnlineSchedule(ConfigModel):
         ge=1, description="deploy the stochastic policy every k-th iteration, the deterministic one otherwise"
     )
     checkpoints_to_keep: int = Field(ge=1, description="the latest checkpoints a run keeps (resuming needs one)")
+    offline_fraction: float = Field(
+        ge=0, lt=1,
+        description="share of each update's batch from the pretraining's dataset (needs init_from; 0: real days only)",
+    )  # fmt: skip
 
 
 class PretrainSchedule(ConfigModel):
@@ -207,6 +211,11 @@ class Experiment(ConfigModel):
                 f"online.real_days ({self.online.real_days}) must be a multiple of "
                 f"online.days_per_iteration ({self.online.days_per_iteration})"
             )
+        if self.online is not None and self.online.offline_fraction > 0 and "init_from" not in needs:
+            raise ValueError(
+                f"online.offline_fraction ({self.online.offline_fraction}): kind {self.kind!r} has no pretraining "
+                "whose dataset it could replay; it takes 0 (kinds with init_from take more)"
+            )
         b = self.blackbox
         if b is not None and b.real_days % b.days_per_iteration:
             raise ValueError(
@@ -214,6 +223,28 @@ class Experiment(ConfigModel):
                 f"blackbox.days_per_iteration ({b.days_per_iteration})"
             )
         return self
+
+    def offline_replay_dataset(self) -> Path | None:
+        """The dataset whose transitions fill `online.offline_fraction` of each update's batch: the
+        one the `init_from` pretraining learned from (its experiment.json says which); None at 0."""
+        if self.online is None or self.online.offline_fraction == 0 or self.init_from is None:
+            return None
+        import json
+
+        from rllib_office.data.locate import check_readable, dataset_location
+
+        where = f"experiment {self.name!r}: online.offline_fraction"
+        saved = Path(self.init_from) / "experiment.json"
+        try:
+            dataset = json.loads(saved.read_text())["pretrain"]["dataset"]
+        except (OSError, ValueError, KeyError, TypeError):
+            raise ConfigError(f"{where}: {str(saved)!r} names no pretraining dataset to replay") from None
+        path = dataset_location(dataset)
+        try:
+            check_readable(path)
+        except ConfigError as exc:
+            raise ConfigError(f"{where}: the pretraining's dataset: {exc}") from None
+        return path
 
     def blackbox_run(self) -> BlackBoxRun:
         """What a black-box controller needs of this experiment (rllib_office.blackbox)."""
@@ -289,6 +320,7 @@ class Experiment(ConfigModel):
             from rllib_office.orchestration.training.train import final_checkpoint
 
             final_checkpoint(Path(self.init_from), field=f"experiment {self.name!r}: init_from")
+            self.offline_replay_dataset()
 
 
 def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> Experiment:

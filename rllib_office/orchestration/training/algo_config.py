@@ -70,6 +70,9 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
             )
             .reporting(min_sample_timesteps_per_iteration=o.days_per_iteration)
         )
+        offline = exp.offline_replay_dataset()
+        if offline is not None:
+            cfg = cfg.training(offline_replay={"input": [str(offline)], "fraction": o.offline_fraction})
     if exp.planning is not None:
         p = exp.planning
         settings = {
