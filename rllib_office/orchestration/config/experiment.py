@@ -234,7 +234,10 @@ class Experiment(ConfigModel):
         from rllib_office.data.locate import check_readable, dataset_location
 
         where = f"experiment {self.name!r}: online.offline_fraction"
-        saved = Path(self.init_from) / "experiment.json"
+        start = Path(self.init_from).resolve()  # a run folder, or (in a sweep's trial) a checkpoint inside one
+        saved = next((d / "experiment.json" for d in (start, *start.parents) if (d / "experiment.json").exists()), None)
+        if saved is None:
+            raise ConfigError(f"{where}: no experiment.json in or above init_from {str(start)!r}: no dataset to replay")
         try:
             dataset = json.loads(saved.read_text())["pretrain"]["dataset"]
         except (OSError, ValueError, KeyError, TypeError):
