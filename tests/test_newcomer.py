@@ -50,6 +50,8 @@ MISTAKES = [
     ("gamma above 1", ["train", ONLINE, "--set", "sac.gamma=1.5"], "sac.gamma: Input should be less than or equal"),
     ("infinite lr", ["train", ONLINE, "--set", "sac.actor_lr=.inf"], "sac.actor_lr: Input should be a finite number"),
     ("adam beta of 1", ["train", ONLINE, "--set", "sac.adam_betas=[0.9,1.0]"], "sac.adam_betas.1"),
+    ("offline replay, no pretraining", ["train", ONLINE, "--set", "online.offline_fraction=0.5"], "no pretraining"),
+    ("offline replay of 1", ["train", ONLINE, "--set", "online.offline_fraction=1"], "offline_fraction: Input should"),
     ("missing dataset", ["train", PRETRAIN, "--set", "pretrain.dataset=./no/such/data"], "holds no dataset"),
     ("missing named dataset", ["train", PRETRAIN], "make it with `rllib-office dataset generate smoke`"),
     ("damaged dataset", ["train", PRETRAIN, "--set", "pretrain.dataset={damaged}"], "the dataset is damaged"),

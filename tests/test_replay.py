@@ -79,3 +79,18 @@ def test_state_round_trip_gives_the_same_rows_ring_position_and_draws():
 def test_empty_buffer_refuses_to_sample():
     with pytest.raises(ValueError, match="empty"):
         TransitionReplayBuffer(capacity=4).sample(1)
+
+
+def test_blended_sample_gives_every_minibatch_its_share_of_offline_rows_whole():
+    from rllib_office.rl.replay import blended_sample
+
+    real, offline = TransitionReplayBuffer(100, seed=0), TransitionReplayBuffer(100, seed=1)
+    real.add(_rows(0, 50))
+    offline.add(_rows(1000, 80))  # numbered from 1000: a row tells which buffer it came from
+    for fraction, batch in ((0.5, 8), (0.25, 256), (0.1, 7)):
+        out = blended_sample(real, offline, 4, batch, fraction)
+        numbers = np.array(_numbers(out))  # every column of a row still tells the same number
+        assert len(numbers) == 4 * batch
+        from_offline = (numbers >= 1000).reshape(4, batch).sum(axis=1)
+        assert (from_offline == round(fraction * batch)).all(), (fraction, from_offline)
+    assert max(_numbers(blended_sample(real, offline, 2, 16, 0.0))) < 1000
