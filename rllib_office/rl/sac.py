@@ -175,6 +175,10 @@ class OfficeSACConfig(SACConfig):
     @override(SACConfig)
     def validate(self) -> None:
         super().validate()
+        if self.num_learners != 0:  # the batch path hands numpy columns to one local learner
+            self._value_error(
+                f"num_learners must be 0: one local learner takes the suite's batches (got {self.num_learners})"
+            )
         if self.updates_per_day < 0:
             self._value_error(f"updates_per_day must be >= 0 (got {self.updates_per_day})")
         if self.actor_starts_days < 0:
@@ -258,16 +262,20 @@ class OfficeSAC(SAC):
         temperature too when `initial_alpha_from_weights`; the env runners get the weights."""
         path = Path(checkpoint)
         self.restore_from_path(path / MODULE_COMPONENT, component=MODULE_COMPONENT)
-        learner_state = path / COMPONENT_LEARNER_GROUP / COMPONENT_LEARNER / "state.pkl"
+        # The learner's own state file (Checkpointable's name for it; RLlib writes pickle unless
+        # asked for msgpack), read for the temperature alone: the optimizers there stay unused.
+        learner_state = path / COMPONENT_LEARNER_GROUP / COMPONENT_LEARNER / f"{Checkpointable.STATE_FILE_NAME}.pkl"
         if self.config.initial_alpha_from_weights and learner_state.exists():
             with learner_state.open("rb") as f:
                 log_alpha = pickle.load(f).get(LOG_ALPHA)
             if log_alpha:
-                self.learner_group._learner.set_log_alpha(log_alpha)
+                self.learner_group.foreach_learner(lambda learner: learner.set_log_alpha(log_alpha))
 
     @property
     def module(self) -> SACMLPTorchRLModule:
-        return self.learner_group._learner.module[DEFAULT_MODULE_ID]
+        """The learner's RLModule (the newest weights; the env runners' copies lag one sync)."""
+        (result,) = self.learner_group.foreach_learner(lambda learner: learner.module[DEFAULT_MODULE_ID])
+        return result.get()
 
     def deterministic_actions(self, obs: np.ndarray) -> np.ndarray:
         """The current policy's deterministic action (the squashed Gaussian's mean)."""
