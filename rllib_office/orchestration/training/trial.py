@@ -88,7 +88,14 @@ class ExperimentTrial(tune.Trainable):
         self.algo.load_checkpoint(checkpoint_dir)
 
     def cleanup(self) -> None:
+        """Stop the controller and collect it now: RLlib's LearnerGroup.__del__ otherwise may run
+        while Tune's SIGTERM ends the actor, and print an 'Exception ignored' traceback (seen once
+        in 18 trials of a quickstart probe) although the trial finished."""
+        import gc
+
         self.algo.stop()
+        del self.algo
+        gc.collect()
 
 
 class TrainTrial(ExperimentTrial):
