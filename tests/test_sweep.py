@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -181,6 +182,9 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
     assert again.returncode == 2 and "--resume" in again.stderr  # never silently overwritten
     second = own_session.run([*cmd, "--resume"], env, timeout=400)
     assert second.returncode == 0, second.stderr[-3000:]
+    # The resumed bar starts where the sweep stands: the finished trial's days are counted.
+    first_shown = re.search(r"real days\):.*? (\d+)/(\d+) ", second.stderr + second.stdout)
+    assert first_shown and int(first_shown[1]) >= days and int(first_shown[2]) == 2 * days, first_shown
 
     trials = json.loads((out / "trials.json").read_text())
     assert len(trials) == 2 and all(t["status"] == "finished" for t in trials)

@@ -1,19 +1,23 @@
 # The main job (rllib-office quickstart): Online against Offline-Online SAC, 3 seeds each,
-# 3,000 real days, after a short pretraining on the quickstart dataset; about 10 minutes on
-# 2 quiet cores (estimated; 36.5 min measured with the load average near 30: docs/quickstart.md).
+# 3,000 real days, after a short pretraining on the quickstart dataset; about 5 minutes on
+# 2 cores (measured: docs/quickstart.md).
 # The same machinery as paper_figure, on a small budget.
 name: quickstart
 description: Online against Offline-Online SAC on small budgets, 3 seeds each.
 expect: >-
   Online SAC above TOU throughout, near Flat (about $33,000-34,000/yr deployed by day 3,000):
-  its exploration is paid for on the real office. Offline-Online SAC at TOU's level from day 0
-  (about $28,700/yr over its first 100 days: the pretrained policy), far below Online SAC every
-  day, and falling toward the oracle (about $24,000/yr by day 3,000; TOU $28,970, oracle
-  $20,493), after a rise above TOU when fine-tuning starts (days 250 to 500) that makes its data
-  cost hundreds to a few thousand days rather than the paper's 0 (460, 1,562, 1,706 on seeds 0-2).
+  its exploration is paid for on the real office. Offline-Online SAC (balanced replay: 35% of
+  each fine-tuning batch from the pretraining's dataset) at TOU's level from day 0 (about
+  $28,700/yr over its first 100 days: the pretrained policy) and below TOU to the end (data cost
+  0 on seeds 0-2), far below Online SAC every day, and falling toward the oracle (about
+  $24,400/yr over its last 100 days; TOU $28,970, oracle $20,493). Without balanced replay its
+  cost rose above TOU when fine-tuning started (data cost 460 to 1,706 days on the same seeds).
 experiments:
   - {config: online_sac, label: Online SAC}
-  - {config: offline_online_sac, label: Offline-Online SAC}
+  # Balanced replay (online.offline_fraction): 35% of each fine-tuning batch comes from the
+  # pretraining's dataset, so the critics keep seeing the whole action space the data covers
+  # and the policy does not follow their errors off it (docs/quickstart.md measures 0.25-0.5).
+  - {config: offline_online_sac, label: Offline-Online SAC, overrides: {online: {offline_fraction: 0.35}}}
 overrides:
   online:
     real_days: 3000

@@ -61,6 +61,11 @@ def progress_callback(total: int, unit: str, key: str, desc: str):
         def on_trial_result(self, iteration: int, trials: list, trial: Any, result: dict, **info: Any) -> None:
             self.done[trial.trial_id] = int(result.get(key, 0))
             if self.bar is None:
+                # A resumed sweep's finished trials report nothing more: count them from the
+                # results Tune restored with them, so the bar starts where the sweep stands.
+                for t in trials:
+                    if t.status == "TERMINATED" and t.last_result and t.trial_id not in self.done:
+                        self.done[t.trial_id] = int(t.last_result.get(key, 0))
                 from rllib_office.progress import progress_bar
 
                 # The first report starts the bar where it stands (a resumed run, DAgger's
