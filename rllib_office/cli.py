@@ -116,7 +116,7 @@ app.add_typer(dataset_app, name="dataset")
 def dataset_generate(
     config: str = typer.Argument(..., help="Dataset config: a name in tune_configs/datasets/ or a YAML path."),
     out: str | None = typer.Option(
-        None, "--out", "-o", help="The dataset folder to create (default for a NAME: offline_data/NAME)."
+        None, "--out", "-o", help="The dataset folder or storage URI to create (default for a NAME: offline_data/NAME)."
     ),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace a dataset already at --out."),
     seed: int | None = typer.Option(None, "--seed", help="Override the config's seed."),
@@ -125,13 +125,14 @@ def dataset_generate(
     """Simulate the config's days as Ray tasks and publish the dataset at --out when complete."""
     from rllib_office.data.generate import generate_dataset
     from rllib_office.data.locate import dataset_location, dataset_name
+    from rllib_office.storage import is_uri
 
     if out is None and dataset_name(config) is None:
         raise ConfigError(f"--out: needed for {config!r}, which is not a shipped dataset config's name")
     out = out or str(dataset_location(config))
     overrides = {} if seed is None else {"seed": seed}
     path = generate_dataset(config, out, overwrite=overwrite, num_cpus=checked_cpus(num_cpus), **overrides)
-    typer.echo(f"wrote {path}")
+    typer.echo(f"wrote {out if is_uri(out) else path}")
 
 
 @dataset_app.command("inspect")
@@ -170,7 +171,9 @@ def dataset_validate(
 @user_errors
 def train(
     config: str = typer.Argument(..., help="An experiment: a name in tune_configs/experiments/ or a YAML path."),
-    out: Path = typer.Option(..., "--out", "-o", help="Run folder; an interrupted run there resumes."),
+    out: str = typer.Option(
+        ..., "--out", "-o", help="Run folder or storage URI (s3://...); an interrupted run there resumes."
+    ),
     set_: list[str] = typer.Option([], "--set", help="Override a field: --set online.real_days=400"),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
 ) -> None:
@@ -293,7 +296,9 @@ def bench_dataset_cmd(
 @user_errors
 def sweep(
     config: str = typer.Argument(..., help="A sweep: a name in tune_configs/sweeps/ or a YAML path."),
-    out: Path | None = typer.Option(None, "--out", "-o", help="Tune experiment folder (default results/sweeps/NAME)."),
+    out: str | None = typer.Option(
+        None, "--out", "-o", help="Tune experiment folder or storage URI (s3://...; default results/sweeps/NAME)."
+    ),
     resume: bool = typer.Option(False, "--resume", help="Continue an interrupted sweep in --out."),
     set_: list[str] = typer.Option([], "--set", help="Override a sweep field: --set grid.seed=[0,1]"),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all; none on a cluster)."),
@@ -302,16 +307,17 @@ def sweep(
     from rllib_office.config_files import parse_sets
     from rllib_office.orchestration.config.sweep import load_sweep
     from rllib_office.orchestration.training.sweep import SweepIncomplete, run_sweep
+    from rllib_office.storage import location
 
     num_cpus = checked_cpus(num_cpus)
     resolved = load_sweep(config, parse_sets(set_))
-    out = out or Path("results/sweeps") / resolved.sweep.name
+    out = out or str(Path("results/sweeps") / resolved.sweep.name)
     try:
         trials = run_sweep(resolved, out, resume=resume, num_cpus=num_cpus)
     except SweepIncomplete as exc:
         typer.echo(f"rllib-office: sweep incomplete: {exc}", err=True)
         raise typer.Exit(1) from None
-    typer.echo(f"{len(trials)} trials finished in {out.resolve()}; next: rllib-office report {out}")
+    typer.echo(f"{len(trials)} trials finished in {location(out).ref}; next: rllib-office report {out}")
 
 
 @app.command("ls")
@@ -330,26 +336,33 @@ def ls_trials(
 @app.command()
 @user_errors
 def report(
-    experiment_dir: Path = typer.Argument(..., help="A sweep folder (rllib-office sweep --out)."),
+    experiment_dir: str = typer.Argument(..., help="A sweep folder or storage URI (rllib-office sweep --out)."),
 ) -> None:
     """The sweep's figures: cost against real days (PNG) and results.md beside the paper's figures."""
     from rllib_office.orchestration.report.build import build_report
+    from rllib_office.storage import location
 
-    out = build_report(experiment_dir)
+    loc = location(experiment_dir)
+    loc.pull()  # a URI's tables (no checkpoints) into this machine's mirror; the report goes back
+    out = build_report(loc.local)
+    loc.push(sub=out.name)
     typer.echo((out / "results.md").read_text())
-    typer.echo(f"report in {out}")
+    typer.echo(f"report in {loc.child(out.name).ref}")
 
 
 @app.command()
 @user_errors
 def export(
-    sweep_dir: Path = typer.Argument(..., help="A finished sweep folder (rllib-office sweep --out)."),
+    sweep_dir: str = typer.Argument(..., help="A finished sweep folder or storage URI (rllib-office sweep --out)."),
     dest: Path = typer.Argument(..., help="Where to keep its tables, e.g. docs/results/NAME."),
 ) -> None:
     """Copy a sweep's tables and summaries (no checkpoints) so `rllib-office report DEST` regenerates its report."""
     from rllib_office.orchestration.report.export import export_tables
+    from rllib_office.storage import location
 
-    trials = export_tables(sweep_dir, dest)
+    loc = location(sweep_dir)
+    loc.pull()
+    trials = export_tables(loc.local, dest)
     typer.echo(f"{len(trials)} trials' tables in {dest}; rllib-office report {dest} regenerates the report")
 
 

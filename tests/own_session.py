@@ -52,7 +52,7 @@ KEEP_ALL = 1_000
 
 def saved_trials(experiment: Path) -> list[dict]:
     """What Tune's last saved experiment state (throttled; TUNE_GLOBAL_CHECKPOINT_S) says of each
-    trial: {"status", "iteration"}. Read from the state's content, not from file times: a restore
+    trial: {"status", "iteration", "since_restore"}. Read from the state's content, not from file times: a restore
     starts from what this file registers, nothing else. A file caught mid-write reads as empty."""
     states = sorted(experiment.glob("experiment_state-*.json"))
     if not states:
@@ -66,7 +66,9 @@ def saved_trials(experiment: Path) -> list[dict]:
         spec = json.loads(spec) if isinstance(spec, str) else spec
         runtime = json.loads(runtime) if isinstance(runtime, str) else runtime
         last = runtime.get("last_result") or {}
-        trials.append({"status": spec.get("status"), "iteration": int(last.get("training_iteration", 0))})
+        iteration = int(last.get("training_iteration", 0))
+        since = int(last.get("iterations_since_restore", iteration))
+        trials.append({"status": spec.get("status"), "iteration": iteration, "since_restore": since})
     return trials
 
 

@@ -95,8 +95,9 @@ def test_a_trial_that_died_in_setup_is_reported_and_the_others_written(tmp_path)
     from types import SimpleNamespace
 
     from rllib_office.orchestration.training.sweep import SweepIncomplete, write_trials
+    from rllib_office.storage import location
 
     dead = SimpleNamespace(path=str(tmp_path / "SweepTrial_dead"), config=None, error=RuntimeError("setup failed"))
     with pytest.raises(SweepIncomplete, match="SweepTrial_dead: setup failed"):
-        write_trials(None, [dead], tmp_path)
+        write_trials(None, [dead], location(tmp_path))
     assert json.loads((tmp_path / "trials.json").read_text()) == [{"trial": "SweepTrial_dead", "status": "error"}]

@@ -211,7 +211,20 @@ def generate_dataset(
     on_result: Callable[[ShardResult], None] | None = None,
     **overrides: Any,
 ) -> Path:
-    """Generate `config` (a name, YAML path or config; fields overridable) into `out`; returns it."""
+    """Generate `config` (a name, YAML path or config; fields overridable) into `out` (a folder,
+    or a storage URI: made in its mirror on this machine, then uploaded, metadata.json last so a
+    reader never sees a half-made dataset); returns the folder (the URI's mirror)."""
+    from rllib_office.storage import exists, is_uri, location
+
+    if is_uri(out):
+        loc = location(out)
+        if exists(f"{loc.uri}/{METADATA_FILE}") and not overwrite:
+            raise ConfigError(f"{loc.uri}: a dataset already exists there; pass --overwrite to replace it")
+        made = generate_dataset(
+            config, loc.local, overwrite=True, progress=progress, num_cpus=num_cpus, on_result=on_result, **overrides
+        )
+        loc.push(last=METADATA_FILE)
+        return made
     config = load_dataset_config(config, **overrides)
     out = Path(out).resolve()
     check_destination(out, overwrite)

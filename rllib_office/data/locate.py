@@ -5,7 +5,9 @@ A config's `dataset:` (and `rllib-office dataset generate NAME` without `--out`)
 - a NAME of a shipped dataset config (`tune_configs/datasets/NAME.yaml`): the dataset lives in
   `offline_data/NAME` at the repository root, or under `$RLLIB_OFFICE_DATA` when that is set;
   a sweep that needs it and finds it missing generates it there from that config;
-- or a folder path (anything with a `/`, or `~`): used as it is, relative to the working folder.
+- or a folder path (anything with a `/`, or `~`): used as it is, relative to the working folder;
+- or a storage URI (`s3://bucket/data/NAME`, rllib_office.storage): read from its copy on this
+  machine, downloaded whole the first time.
 
 So `rllib-office quickstart`, `rllib-office sweep quickstart` and `rllib-office train` of an
 experiment naming `quickstart` all read the same folder.
@@ -34,7 +36,11 @@ def dataset_name(value: str) -> str | None:
 
 
 def dataset_location(value: str) -> Path:
-    """The absolute folder of a dataset given by name or path (see the module's docstring)."""
+    """The absolute folder of a dataset given by name, path or URI (see the module's docstring)."""
+    from rllib_office.storage import is_uri, local_copy
+
+    if is_uri(value):
+        return local_copy(value)
     name = dataset_name(value)
     if name is not None:
         return data_root() / name

@@ -234,10 +234,10 @@ class Experiment(ConfigModel):
         from rllib_office.data.locate import check_readable, dataset_location
 
         where = f"experiment {self.name!r}: online.offline_fraction"
-        start = Path(self.init_from).resolve()  # a run folder, or (in a sweep's trial) a checkpoint inside one
-        saved = next((d / "experiment.json" for d in (start, *start.parents) if (d / "experiment.json").exists()), None)
+        saved = _run_file_above(self.init_from, "experiment.json")  # a sweep's trial gets a checkpoint inside the run
         if saved is None:
-            raise ConfigError(f"{where}: no experiment.json in or above init_from {str(start)!r}: no dataset to replay")
+            above = f"in or above init_from {self.init_from!r}"
+            raise ConfigError(f"{where}: no experiment.json {above}: no dataset to replay")
         try:
             dataset = json.loads(saved.read_text())["pretrain"]["dataset"]
         except (OSError, ValueError, KeyError, TypeError):
@@ -322,8 +322,23 @@ class Experiment(ConfigModel):
         if self.init_from is not None:
             from rllib_office.orchestration.training.train import final_checkpoint
 
-            final_checkpoint(Path(self.init_from), field=f"experiment {self.name!r}: init_from")
+            final_checkpoint(self.init_from, field=f"experiment {self.name!r}: init_from")
             self.offline_replay_dataset()
+
+
+def _run_file_above(ref: str, name: str) -> Path | None:
+    """`name` in the run folder `ref` or the nearest folder above it (a path or a storage URI),
+    as a local file; None if none has it."""
+    from rllib_office.storage import exists, is_uri, local_copy, parent_ref
+
+    if not is_uri(ref):
+        start = Path(ref).expanduser().resolve()
+        return next((d / name for d in (start, *start.parents) if (d / name).exists()), None)
+    while ref.count("/") > 2:  # scheme://bucket/... down to the bucket
+        if exists(f"{ref}/{name}"):
+            return local_copy(f"{ref}/{name}")
+        ref = parent_ref(ref)
+    return None
 
 
 def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> Experiment:

@@ -22,6 +22,7 @@ from typing import Any
 
 from rllib_office.errors import ConfigError, RunIncomplete
 from rllib_office.orchestration.config.sweep import PRETRAIN_CHECKPOINT, SEED, ResolvedSweep
+from rllib_office.storage import Location
 
 SWEEP_FILE, TRIALS_FILE = "sweep.json", "trials.json"
 TRIAL_FILE = "trial.json"  # in each trial folder: its label, group and parameters
@@ -32,25 +33,33 @@ class SweepIncomplete(RunIncomplete):
     """Some trials errored or were interrupted (Ctrl-C): `--resume` continues them."""
 
 
-def _pretrain_checkpoints(resolved: ResolvedSweep, out: Path, num_cpus: int | None) -> tuple[dict[str, str], str]:
-    """Train (or reuse) the pretraining; returns {checkpoint name: path} and the final one's name."""
+def _pretrain_checkpoints(resolved: ResolvedSweep, out: Location, num_cpus: int | None) -> tuple[dict[str, str], str]:
+    """Train (or reuse) the pretraining; returns {checkpoint name: where it is} (a path, or a URI
+    any node can read) and the final one's name."""
     from rllib_office.orchestration.config.experiment import Experiment
     from rllib_office.orchestration.training.train import SUMMARY, final_checkpoint, run_experiment
+    from rllib_office.storage import exists, local_copy
 
     p = resolved.sweep.pretrain
-    run = Path(p.run).resolve() if p.run else out / "pretrain"
-    if not (run / SUMMARY).exists():
+    run = p.run if p.run else out.child("pretrain").ref
+    if not exists(f"{run}/{SUMMARY}"):
         run_experiment(Experiment.model_validate(resolved.pretrain), run, num_cpus=num_cpus)
-    summary = json.loads((run / SUMMARY).read_text())
-    final = final_checkpoint(run)
-    every = [Path(c) for c in summary.get("checkpoints") or [str(final)]]
+    summary = json.loads(local_copy(f"{run}/{SUMMARY}").read_text())
+    final_checkpoint(run)  # it is there (or this is one line naming what is missing)
+    final = summary["checkpoint"]
+    every = summary.get("checkpoints") or [final]
     if p.checkpoints == "final":
         chosen = [final]
     else:
         if p.checkpoints > len(every):
             raise ConfigError(f"pretrain.checkpoints: {p.checkpoints} asked, {run} has {len(every)}")
         chosen = evenly_spaced(every, p.checkpoints)
-    return {c.name: str(c) for c in chosen}, final.name
+    return {_name(c): c for c in chosen}, _name(final)
+
+
+def _name(ref: str) -> str:
+    """A checkpoint's folder name, for a path or a URI."""
+    return ref.rstrip("/").rsplit("/", 1)[-1]
 
 
 def make_missing_datasets(resolved: ResolvedSweep, progress: bool = True) -> list[Path]:
@@ -75,7 +84,7 @@ def make_missing_datasets(resolved: ResolvedSweep, progress: bool = True) -> lis
     return made
 
 
-def evenly_spaced(checkpoints: list[Path], n: int) -> list[Path]:
+def evenly_spaced(checkpoints: list[str], n: int) -> list[str]:
     """n of a run's checkpoints (oldest first), evenly spaced, the last one included: the
     ablation's pretraining stages (4 of 8 are the 2nd, 4th, 6th and 8th)."""
     return [checkpoints[round((i + 1) * len(checkpoints) / n) - 1] for i in range(n)]
@@ -130,13 +139,14 @@ def _what_runs(resolved: dict[str, Any]) -> dict[str, Any]:
 
 def run_sweep(
     resolved: ResolvedSweep,
-    out: Path,
+    out: str | Path,
     *,
     resume: bool = False,
     num_cpus: int | None = None,
     progress: bool = True,
 ) -> list[dict[str, Any]]:
-    """Run (or resume) the sweep into `out`; returns the trials' index (trials.json)."""
+    """Run (or resume) the sweep into `out`, a folder or a storage URI; returns the trials'
+    index (trials.json)."""
     from ray import tune
 
     from rllib_office.orchestration.training.train import progress_callback
@@ -144,19 +154,23 @@ def run_sweep(
     from rllib_office.orchestration.training.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
     from rllib_office.rl.sac import REAL_DAYS
+    from rllib_office.storage import location
 
-    out = out.resolve()
-    saved = out / SWEEP_FILE
+    loc = location(out)
+    loc.pull()  # a URI's sweep so far (sweep.json, finished trials' tables) into this machine's mirror
+    saved = loc.local / SWEEP_FILE
     if saved.exists() and not resume:
-        raise ConfigError(f"--out: {out} holds a sweep already; pass --resume to continue it, or choose another folder")
+        raise ConfigError(
+            f"--out: {loc.ref} holds a sweep already; pass --resume to continue it, or choose another folder"
+        )
     if saved.exists():
         before = json.loads(saved.read_text())["resolved"]
         if _what_runs(before) != _what_runs(resolved.model_dump(mode="json")):
-            raise ConfigError(f"--resume: {out} holds a sweep of another config; choose another folder")
-    out.mkdir(parents=True, exist_ok=True)
+            raise ConfigError(f"--resume: {loc.ref} holds a sweep of another config; choose another folder")
+    loc.local.mkdir(parents=True, exist_ok=True)
     init_ray(num_cpus=num_cpus)
     make_missing_datasets(resolved, progress)
-    checkpoints, final = ({}, None) if resolved.sweep.pretrain is None else _pretrain_checkpoints(resolved, out, None)
+    checkpoints, final = ({}, None) if resolved.sweep.pretrain is None else _pretrain_checkpoints(resolved, loc, None)
     constants = SweepConstants(resolved=resolved, checkpoints=checkpoints, final_checkpoint=final)
     saved.write_text(json.dumps(constants.model_dump(mode="json"), indent=2))
 
@@ -164,36 +178,42 @@ def run_sweep(
     trainable = tune.with_resources(tune.with_parameters(SweepTrial, constants=plain), _trial_resources(plain))
     label = f"sweep {resolved.sweep.name} ({resolved.trials} trials, real days)"
     callbacks = [progress_callback(resolved.real_days, "day", REAL_DAYS, label)] if progress else []
-    if tune.Tuner.can_restore(out):
-        repair_torn_lines(out)  # a SIGKILL can tear a trial's last result line; Tune would append to it
-        tuner = tune.Tuner.restore(str(out), trainable=trainable, resume_errored=True)
-    else:
-        run_config = tune.RunConfig(
-            name=out.name,
-            storage_path=str(out.parent),
-            checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=_to_keep(resolved)),
-            failure_config=tune.FailureConfig(max_failures=0),
-            verbose=0,
-            callbacks=callbacks,
-        )
-        tune_config = tune.TuneConfig(
-            num_samples=resolved.sweep.num_samples, max_concurrent_trials=resolved.sweep.max_concurrent_trials
-        )
-        space = param_space(resolved, list(checkpoints) if resolved.sweep.pretrain else [])
-        tuner = tune.Tuner(trainable, param_space=space, tune_config=tune_config, run_config=run_config)
-    grid = tuner.fit()
-    return write_trials(constants, grid, out)
+    try:
+        if tune.Tuner.can_restore(loc.tune_path):
+            if loc.uri is None:
+                repair_torn_lines(loc.local)  # a SIGKILL can tear a trial's last result line; Tune would append to it
+            tuner = tune.Tuner.restore(loc.tune_path, trainable=trainable, resume_errored=True)
+        else:
+            run_config = tune.RunConfig(
+                name=loc.ref.rstrip("/").rsplit("/", 1)[-1] if loc.uri else loc.local.name,
+                storage_path=loc.ref.rstrip("/").rsplit("/", 1)[0] if loc.uri else str(loc.local.parent),
+                checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=_to_keep(resolved)),
+                failure_config=tune.FailureConfig(max_failures=0),
+                verbose=0,
+                callbacks=callbacks,
+            )
+            tune_config = tune.TuneConfig(
+                num_samples=resolved.sweep.num_samples, max_concurrent_trials=resolved.sweep.max_concurrent_trials
+            )
+            space = param_space(resolved, list(checkpoints) if resolved.sweep.pretrain else [])
+            tuner = tune.Tuner(trainable, param_space=space, tune_config=tune_config, run_config=run_config)
+        grid = tuner.fit()
+        return write_trials(constants, grid, loc)
+    finally:
+        loc.push()  # what this machine wrote (sweep.json, finished trials' tables) to the URI
 
 
-def write_trials(constants: Any, grid: Any, out: Path) -> list[dict[str, Any]]:
+def write_trials(constants: Any, grid: Any, out: Location) -> list[dict[str, Any]]:
     """Each finished trial's tables and summary into its folder; the index into trials.json."""
     from rllib_office.orchestration.training.train import finish_run
     from rllib_office.orchestration.training.trial import NODE_ID, NODE_IP
     from rllib_office.rl.sac import COUNTS_FILE, SIMULATED_DAYS
+    from rllib_office.storage import local_copy
 
     index, errors = [], []
     for result in grid:
-        trial_dir = Path(result.path)
+        trial_dir = out.local / _name(result.path)  # Tune's trial folder, or its mirror for a URI
+        trial_dir.mkdir(parents=True, exist_ok=True)
         if result.config is None:  # its actor died in setup: Tune kept no config (--resume retries it)
             errors.append(f"{trial_dir.name}: {result.error}")
             index.append({"trial": trial_dir.name, "status": "error"})
@@ -204,7 +224,7 @@ def write_trials(constants: Any, grid: Any, out: Path) -> list[dict[str, Any]]:
         varied = {k: v for k, v in params.items() if k not in ("experiment", SEED)}
         pretrained_on = None
         if PRETRAIN_CHECKPOINT in varied:  # named by what it learned from: its simulated days
-            ckpt = Path(constants.checkpoints[varied.pop(PRETRAIN_CHECKPOINT)])
+            ckpt = local_copy(constants.checkpoints[varied.pop(PRETRAIN_CHECKPOINT)])
             pretrained_on = json.loads((ckpt / COUNTS_FILE).read_text())[SIMULATED_DAYS]
         group = group_label(label, varied, pretrained_on)
         row = {
@@ -224,10 +244,11 @@ def write_trials(constants: Any, grid: Any, out: Path) -> list[dict[str, Any]]:
             (trial_dir / "experiment.json").write_text(json.dumps(exp.model_dump(mode="json"), indent=2))
             wall = float(result.metrics.get("time_total_s", 0.0))
             keep = {k: row[k] for k in ("trial", "label", "group", "params", NODE_ID, NODE_IP)}
-            finish_run(exp, trial_dir, Path(result.checkpoint.path), wall, keep)
+            ckpt = out.uri_for(result.checkpoint.path) if out.uri else result.checkpoint.path
+            finish_run(exp, trial_dir, local_copy(ckpt), wall, {**keep, "checkpoint": ckpt})
             (trial_dir / TRIAL_FILE).write_text(json.dumps(row, indent=2))
         index.append(row)
-    (out / TRIALS_FILE).write_text(json.dumps(index, indent=2))
+    (out.local / TRIALS_FILE).write_text(json.dumps(index, indent=2))
     if errors:
         n = f"{len(errors)} of {len(index)}"
         raise SweepIncomplete(f"{n} trials did not finish (continue with --resume): {errors[0]}")

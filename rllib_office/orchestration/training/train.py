@@ -26,16 +26,32 @@ from rllib_office.orchestration.config.experiment import Experiment
 SUMMARY = "summary.json"
 
 
-def final_checkpoint(run_dir: Path, field: str = "run") -> Path:
-    """The last checkpoint of a finished run folder (named in its summary.json), or `run_dir`
-    itself when it is an algorithm checkpoint (the pretraining ablation picks one of several)."""
-    run_dir = run_dir.resolve()  # Ray's checkpoint reader takes absolute paths only
+def final_checkpoint(run: str | Path, field: str = "run") -> Path:
+    """The last checkpoint of a finished run folder (named in its summary.json), or `run` itself
+    when it is an algorithm checkpoint (the pretraining ablation picks one of several); for a
+    storage URI, its copy on this machine (rllib_office.storage.local_copy)."""
+    from rllib_office.storage import exists, is_uri, local_copy
+
+    ref = str(run)
+    if is_uri(ref):
+        if exists(f"{ref}/rllib_checkpoint.json"):
+            return local_copy(ref)
+        if not exists(f"{ref}/{SUMMARY}"):
+            raise ConfigError(f"{field}: {ref!r} is not a finished run (no {SUMMARY}); train it first")
+        named = json.loads(local_copy(f"{ref}/{SUMMARY}").read_text())["checkpoint"]
+        if not exists(named):
+            raise ConfigError(f"{field}: checkpoint {named!r} named in {ref}/{SUMMARY} does not exist")
+        return local_copy(named)
+    run_dir = Path(ref).expanduser().resolve()  # Ray's checkpoint reader takes absolute paths only
     if (run_dir / "rllib_checkpoint.json").exists():
         return run_dir
     summary = run_dir / SUMMARY
     if not summary.exists():
         raise ConfigError(f"{field}: {str(run_dir)!r} is not a finished run (no {SUMMARY}); train it first")
-    ckpt = Path(json.loads(summary.read_text())["checkpoint"])
+    named = json.loads(summary.read_text())["checkpoint"]
+    if is_uri(named):  # a run trained into a URI and pulled here: its checkpoint stays there
+        return final_checkpoint(named, field)
+    ckpt = Path(named)
     if not ckpt.exists():
         raise ConfigError(f"{field}: checkpoint {str(ckpt)!r} named in {summary} does not exist")
     return ckpt
@@ -84,22 +100,26 @@ def progress_callback(total: int, unit: str, key: str, desc: str):
     return ProgressCallback()
 
 
-def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, progress: bool = True) -> dict:
-    """Train one experiment into `out` (resuming an interrupted run there); returns the summary."""
+def run_experiment(exp: Experiment, out: str | Path, *, num_cpus: int | None = None, progress: bool = True) -> dict:
+    """Train one experiment into `out`, a folder or a storage URI (resuming an interrupted run
+    there); returns the summary."""
     from ray import tune
 
     from rllib_office.orchestration.training.trial import TrainTrial, trial_resources
     from rllib_office.orchestration.training.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
+    from rllib_office.storage import local_copy, location
 
-    out = out.resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    saved = out / "experiment.json"
+    loc = location(out)
+    loc.pull()  # a URI's run so far (its experiment.json) into this machine's mirror
+    local = loc.local
+    local.mkdir(parents=True, exist_ok=True)
+    saved = local / "experiment.json"
     if saved.exists() and json.loads(saved.read_text()) != exp.model_dump(mode="json"):
-        raise ConfigError(f"--out: {out} holds a run of another config; choose another folder")
+        raise ConfigError(f"--out: {loc.ref} holds a run of another config; choose another folder")
     saved.write_text(json.dumps(exp.model_dump(mode="json"), indent=2))
     if exp.init_from:  # a missing or unfinished init_from fails here, in one line, before Ray starts
-        final_checkpoint(Path(exp.init_from), "init_from")
+        final_checkpoint(exp.init_from, "init_from")
 
     # The trial stops itself at the schedule's end and asks for its checkpoints (as a sweep's do).
     trainable = tune.with_resources(
@@ -109,35 +129,46 @@ def run_experiment(exp: Experiment, out: Path, *, num_cpus: int | None = None, p
     total, key, unit = s.total, s.progress_key, s.unit
 
     init_ray(num_cpus=num_cpus)
-    storage = out / "tune"
+    storage = loc.child("tune")
     run_config = tune.RunConfig(
         name=exp.name,
-        storage_path=str(storage),
+        storage_path=storage.tune_path,
         checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=checkpoints_to_keep(exp)),
         failure_config=tune.FailureConfig(max_failures=0),
         verbose=0,
         callbacks=[progress_callback(total, unit, key, _bar_label(exp))] if progress else [],
     )
     start = time.time()
-    path = storage / exp.name
-    if tune.Tuner.can_restore(path):
-        repair_torn_lines(path)  # a SIGKILL can tear the last result line; Tune would append to it
-        tuner = tune.Tuner.restore(str(path), trainable=trainable, resume_errored=True)
-    else:
-        tuner = tune.Tuner(trainable, run_config=run_config)
-    results = tuner.fit()
+    path = storage.child(exp.name)
+    try:
+        if tune.Tuner.can_restore(path.tune_path):
+            if path.uri is None:
+                repair_torn_lines(path.local)  # a SIGKILL can tear the last result line; Tune would append to it
+            tuner = tune.Tuner.restore(path.tune_path, trainable=trainable, resume_errored=True)
+        else:
+            tuner = tune.Tuner(trainable, run_config=run_config)
+        results = tuner.fit()
+    finally:
+        loc.push()  # experiment.json at least, so the URI names its config even if this stops here
     result = results[0]
     if result.error:
         raise result.error
     reached = int(result.metrics.get(s.key, 0)) if result.metrics else 0
     if reached < s.stop_at:  # Tune returns from fit() on Ctrl-C too: this run is not finished
         raise RunIncomplete(
-            f"{out}: stopped at {s.key} {reached:,} of {s.stop_at:,}; run the same command again to resume"
+            f"{loc.ref}: stopped at {s.key} {reached:,} of {s.stop_at:,}; run the same command again to resume"
         )
-    ckpt = Path(result.checkpoint.path)
+
+    def ref(fs_path: str) -> str:  # a checkpoint as summaries name it: a URI, or a local path
+        return path.uri_for(fs_path) if path.uri else str(Path(fs_path))
+
+    ckpt = ref(result.checkpoint.path)
     wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
-    checkpoints = sorted(str(Path(c.path)) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
-    return finish_run(exp, out, ckpt, wall, {"checkpoints": checkpoints, "tune_experiment": str(path)})
+    checkpoints = sorted(ref(c.path) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
+    extra = {"checkpoint": ckpt, "checkpoints": checkpoints, "tune_experiment": path.ref}
+    summary = finish_run(exp, local, local_copy(ckpt), wall, extra)
+    loc.push()
+    return summary
 
 
 def _bar_label(exp: Experiment) -> str:
@@ -170,7 +201,7 @@ def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra
         meta = json.loads((out / ENSEMBLE_DIR / METADATA_FILE).read_text())
         summary["planning_ensemble"] = {"folder": str(out / ENSEMBLE_DIR), **meta}
     if exp.init_from:  # the pretraining's simulated days (up to its checkpoint) are this controller's too
-        init = final_checkpoint(Path(exp.init_from), "init_from")
+        init = final_checkpoint(exp.init_from, "init_from")
         pre = json.loads((init / COUNTS_FILE).read_text())[SIMULATED_DAYS]
         summary["simulated_days_pretraining"] = pre
         summary["simulated_days"] += pre

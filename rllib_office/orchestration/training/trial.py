@@ -13,7 +13,6 @@ controller's own, so they carry the day and evaluation tables.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict
@@ -57,7 +56,7 @@ class ExperimentTrial(tune.Trainable):
 
         quiet_ray()
         self.exp = exp
-        init = str(final_checkpoint(Path(exp.init_from), "init_from")) if exp.init_from else None
+        init = str(final_checkpoint(exp.init_from, "init_from")) if exp.init_from else None
         if exp.kind in BLACKBOX_KINDS:  # holds the black-box controller as it holds SAC
             from rllib_office.blackbox.controller import BlackBoxController
 
