@@ -147,6 +147,32 @@ def test_balanced_replay_draws_its_share_of_every_batch_from_the_pretrainings_da
     assert algorithm_config(plain).offline_replay is None  # 0 (the default): real days only, no dataset read
 
 
+def test_a_relative_dataset_folder_is_stored_absolute_and_old_runs_still_find_theirs(pretrained, tmp_path, monkeypatch):
+    """Tune runs a trial in its own working folder, where a relative dataset path names nothing:
+    a pretraining stores its dataset folder absolute; a run stored before that is resolved
+    against the folders above it (one of which it ran from)."""
+    from rllib_office.orchestration.config.experiment import PretrainSchedule
+
+    monkeypatch.chdir(tmp_path)
+    fields = {"epochs": 1, "updates_per_iteration": 1, "checkpoint_every_epochs": 1}
+    assert PretrainSchedule(dataset="rel/data", **fields).dataset == str(tmp_path / "rel" / "data")
+    assert PretrainSchedule(dataset="smoke", **fields).dataset == "smoke"  # a name stays a name
+    assert PretrainSchedule(dataset="s3://b/data", **fields).dataset == "s3://b/data"
+
+    pre_dir, _ = pretrained
+    saved = json.loads((pre_dir / "experiment.json").read_text())
+    (tmp_path / "data").symlink_to(Path(saved["pretrain"]["dataset"]))
+    old = tmp_path / "results" / "old_pretrain"
+    old.mkdir(parents=True)
+    saved["pretrain"]["dataset"] = "data"  # as a run from tmp_path stored it before
+    (old / "experiment.json").write_text(json.dumps(saved))
+    monkeypatch.chdir(old.parent)  # somewhere else, as a trial's working folder is
+    exp = load_experiment(
+        EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": str(pre_dir), "online": {"offline_fraction": 0.5}}
+    )
+    assert exp.model_copy(update={"init_from": str(old)}).offline_replay_dataset() == (tmp_path / "data").resolve()
+
+
 def test_pretrained_weights_really_arrive(pretrained):
     from ray.rllib.core.columns import Columns
     from ray.rllib.core.rl_module.rl_module import RLModule

@@ -10,7 +10,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from rllib_office.blackbox.options import BlackBoxRun, BlackBoxSchedule, CmaEsOptions, GPOptions, TPEOptions
 from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
@@ -101,6 +101,19 @@ class PretrainSchedule(ConfigModel):
     epochs: float = Field(gt=0, allow_inf_nan=False)
     updates_per_iteration: int = Field(ge=1)
     checkpoint_every_epochs: float = Field(gt=0, allow_inf_nan=False)
+
+    @field_validator("dataset")
+    @classmethod
+    def _absolute(cls, value: str) -> str:
+        """A folder given relative to where the command runs is made absolute there: Tune runs
+        each trial in a working folder of its own, where the relative path names nothing (a
+        fine-tuning's balanced replay reads it from the pretraining's experiment.json)."""
+        from rllib_office.data.locate import dataset_name
+        from rllib_office.storage import is_uri
+
+        if is_uri(value) or dataset_name(value) is not None:
+            return value
+        return str(Path(value).expanduser().resolve())
 
     def dataset_path(self) -> Path:
         from rllib_office.data.locate import dataset_location
@@ -231,7 +244,8 @@ class Experiment(ConfigModel):
             return None
         import json
 
-        from rllib_office.data.locate import check_readable, dataset_location
+        from rllib_office.data.locate import check_readable, dataset_location, dataset_name, has_dataset
+        from rllib_office.storage import is_uri
 
         where = f"experiment {self.name!r}: online.offline_fraction"
         saved = _run_file_above(self.init_from, "experiment.json")  # a sweep's trial gets a checkpoint inside the run
@@ -242,6 +256,11 @@ class Experiment(ConfigModel):
             dataset = json.loads(saved.read_text())["pretrain"]["dataset"]
         except (OSError, ValueError, KeyError, TypeError):
             raise ConfigError(f"{where}: {str(saved)!r} names no pretraining dataset to replay") from None
+        if not Path(dataset).is_absolute() and dataset_name(dataset) is None and not is_uri(dataset):
+            # A run made before datasets were stored absolute: against the folders above its run
+            # folder, one of which it ran from.
+            base = next((d for d in saved.parents if has_dataset(d / dataset)), None)
+            dataset = str(base / dataset) if base else dataset
         path = dataset_location(dataset)
         try:
             check_readable(path)
