@@ -52,6 +52,7 @@ MISTAKES = [
     ("adam beta of 1", ["train", ONLINE, "--set", "sac.adam_betas=[0.9,1.0]"], "sac.adam_betas.1"),
     ("offline replay, no pretraining", ["train", ONLINE, "--set", "online.offline_fraction=0.5"], "no pretraining"),
     ("offline replay of 1", ["train", ONLINE, "--set", "online.offline_fraction=1"], "offline_fraction: Input should"),
+    ("planning on rtp", ["train", "dagger_sac_smoke", "--set", "scenario=officelearn-2021-rtp"], "one fixed"),
     ("missing dataset", ["train", PRETRAIN, "--set", "pretrain.dataset=./no/such/data"], "holds no dataset"),
     ("missing named dataset", ["train", PRETRAIN], "make it with `rllib-office dataset generate smoke`"),
     ("damaged dataset", ["train", PRETRAIN, "--set", "pretrain.dataset={damaged}"], "the dataset is damaged"),

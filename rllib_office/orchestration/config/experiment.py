@@ -308,6 +308,14 @@ class Experiment(ConfigModel):
 
     def _check_planning(self) -> None:
         """The planning model's config loads, and its data days fit the run's schedule."""
+        if (self.planning is not None or self.ensemble is not None) and load_scenario(
+            self.scenario, **self.scenario_overrides
+        ).tariffs is not None:
+            part = "planning" if self.planning is not None else "ensemble"
+            raise ConfigError(
+                f"experiment {self.name!r}: {part}: the planning model bills one fixed tariff, and scenario "
+                f"{self.scenario!r} draws each day's tariff (real-time prices); use a kind without `{part}` there"
+            )
         self._check_ensemble()
         if self.planning is None:
             return

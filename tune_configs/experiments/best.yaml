@@ -1,0 +1,19 @@
+# The suite's best controller for the future-work goal (issue 15: data cost 0 in every seed, then
+# cheap early days, then near the oracle by day 1,000), as measured in the future_work sweep
+# (docs/results.md, 3 seeds x 2,000 days, officelearn-2021): Offline-Reverse-DAgger SAC with
+# model-screened exploration, the only controller there with data cost 0 in every seed and the
+# lowest regret over the first 1,000 days among those ($17,677 +- 1,816). It does not reach the
+# other two goals (CMA-ES is cheaper over days 100-249; Offline-Online SAC nearer the oracle).
+#   rllib-office train best --out results/best                      # needs results/pretrain_sac
+#   rllib-office train best --out results/best_noisy --set scenario=officelearn-2021-noisy
+# Any fixed-tariff office (officelearn-2021, -noisy, mixed-office: a 200-day smoke on the noisy one
+# ran here); not real-time prices yet: the planning ensemble bills one fixed tariff, and a
+# scenario drawing each day's tariff is refused in one line.
+extends: offline_reverse_dagger_sac.yaml
+name: best
+description: Offline-Reverse-DAgger SAC with model-screened exploration (8 candidates a day), 2,000 real days.
+init_from: results/pretrain_sac   # a finished pretrain run folder (rllib-office train pretrain_sac --out results/pretrain_sac)
+online:
+  real_days: 2000
+ensemble:
+  screen_candidates: 8
