@@ -130,13 +130,16 @@ def local_copy(ref: str | Path) -> Path:
         kind = fs.get_file_info(path).type
         if kind == pafs.FileType.NotFound:
             raise ConfigError(f"{loc.uri}: not found")
+        done = tmp / "copy"
         if kind == pafs.FileType.File:
-            _copy_file(fs, path, tmp / "f")
-            os.replace(tmp / "f", loc.local)
+            _copy_file(fs, path, done)
         else:
-            _download(loc.uri, tmp / "d", ())
+            _download(loc.uri, done, ())
+        try:
+            os.replace(done, loc.local)
+        except OSError:  # another trial on this node put the same copy there first
             if not loc.local.exists():
-                os.replace(tmp / "d", loc.local)
+                raise
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return loc.local

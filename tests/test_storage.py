@@ -157,3 +157,24 @@ def test_sweep_into_s3_resumes_from_the_bucket_and_reports_from_it(s3, tmp_path)
     assert report.returncode == 0, report.stderr[-3000:]
     assert {"report/results.md", "report/results.json", "report/cost_vs_real_days.png"} <= set(_keys(out))
     assert "Offline-Online SAC" in local_copy(f"{out}/report/results.md").read_text()
+
+
+def test_two_trials_copying_one_checkpoint_at_once_both_get_it_whole(s3):
+    """Two trials on one node may fetch the same pretraining checkpoint together: each copies into
+    a temporary name, the first rename wins, the other finds the copy there."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    loc = location(f"s3://{BUCKET}/pre/checkpoint_000003")
+    for i in range(20):
+        (loc.local / "part" / f"{i}.bin").parent.mkdir(parents=True, exist_ok=True)
+        (loc.local / "part" / f"{i}.bin").write_bytes(bytes([i]) * 1000)
+    loc.push(skip=())
+    import shutil
+
+    shutil.rmtree(loc.local)
+    with ThreadPoolExecutor(4) as pool:
+        copies = list(pool.map(lambda _: local_copy(loc.uri), range(4)))
+    assert copies == [loc.local] * 4
+    assert sorted(p.name for p in (loc.local / "part").iterdir()) == sorted(f"{i}.bin" for i in range(20))
+    assert all((loc.local / "part" / f"{i}.bin").read_bytes() == bytes([i]) * 1000 for i in range(20))
+    assert not [p for p in loc.local.parent.iterdir() if p.name.startswith(".")]  # no temporary copy left
