@@ -18,3 +18,15 @@ def test_torch_protocol_deploys_the_days_and_takes_the_suites_updates():
     # As OfficeSAC: updates start in the iteration that brings the buffer to >= 25 days (30),
     # then updates_per_day (1) per real day of each iteration: 4 iterations of 10.
     assert updates == 40
+
+
+def test_the_suites_cpu_time_is_read_from_its_trial_process(ray_session, tmp_path):
+    """The bench finds the Tune trial's process by name: when the trainable was renamed the CPU
+    column read NaN for every run, silently."""
+    import math
+
+    from rllib_office.orchestration.bench.protocol import _suite_run
+
+    exp = load_experiment(CONFIG_DIR / "experiments" / "online_sac_smoke.yaml")
+    wall, cpu = _suite_run(exp, tmp_path / "run")
+    assert wall > 0 and math.isfinite(cpu) and cpu > 0, (wall, cpu)

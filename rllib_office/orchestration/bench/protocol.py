@@ -143,8 +143,13 @@ def torch_protocol(exp: Experiment, seed: int = 0) -> tuple[float, int, int]:
     return time.perf_counter() - start, len(rows), updates
 
 
+TRIAL_PROCESSES = (b"ray::TrainTrial", b"ray::ResourceTrainable")  # what ps shows for a train trial
+
+
 class _TrialCPU(threading.Thread):
-    """Polls the CPU seconds of this process's `ray::OfficeSAC` descendants (the Tune trial)."""
+    """Polls the CPU seconds of this process's Tune-trial descendants (`ray::TrainTrial`, or
+    `ray::ResourceTrainable` as `tune.with_resources` names it; the `ray::OfficeSAC` of the old
+    layout never matched after the trainable became TrainTrial, and the CPU column read NaN)."""
 
     def __init__(self, every_s: float = 0.25) -> None:
         super().__init__(daemon=True)
@@ -168,7 +173,7 @@ class _TrialCPU(threading.Thread):
         while not self.done.wait(self.every_s):
             for entry in Path("/proc").iterdir():
                 try:
-                    if entry.name.isdigit() and (entry / "cmdline").read_bytes().startswith(b"ray::OfficeSAC"):
+                    if entry.name.isdigit() and (entry / "cmdline").read_bytes().startswith(TRIAL_PROCESSES):
                         if entry.name in self.seen or self._is_ours(entry.name):
                             f = self._stat(entry.name)
                             self.seen[entry.name] = (int(f[11]) + int(f[12])) / self.tick  # utime + stime
