@@ -117,10 +117,14 @@ def test_sweep_into_s3_resumes_from_the_bucket_and_reports_from_it(s3, tmp_path)
     out = f"s3://{BUCKET}/sweeps/s3"
     cmd = [*cli, "sweep", str(_sweep_yaml(tmp_path, data)), "--out", out, "--num-cpus", "2"]
     first = own_session.start(cmd, env, stdout=open(tmp_path / "first.log", "w"), stderr=own_session.subprocess.STDOUT)
-    try:  # Ctrl-C once the second trial (Offline-Online SAC) has a checkpoint in the bucket
+    # Ctrl-C once the second trial (Offline-Online SAC) has its third checkpoint in the bucket. Not
+    # its first: Tune uploads a checkpoint before its driver registers it in the experiment state
+    # that a resume reads, and a Ctrl-C in between resumed the trial from day 0 (seen once in a
+    # clean clone); by the third upload the first is registered.
+    try:
         deadline = time.time() + 400
         while first.poll() is None and time.time() < deadline:
-            if any("_00001_" in k.split("/")[0] and "/checkpoint_" in k for k in _keys(out)):
+            if any("_00001_" in k.split("/")[0] and "/checkpoint_000002/" in k for k in _keys(out)):
                 break
             time.sleep(0.5)
         assert first.poll() is None, (tmp_path / "first.log").read_text()[-3000:]
