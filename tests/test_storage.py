@@ -19,7 +19,7 @@ import yaml
 from rllib_office.storage import STAGE_ENV, exists, is_uri, local_copy, location
 
 BUCKET = "runs"
-DAYS = 500  # per trial: long enough that the poll sees the second trial mid-run
+DAYS = 500  # per trial: long enough that the poll sees a trial mid-run
 
 
 @pytest.fixture
@@ -117,14 +117,13 @@ def test_sweep_into_s3_resumes_from_the_bucket_and_reports_from_it(s3, tmp_path)
     out = f"s3://{BUCKET}/sweeps/s3"
     cmd = [*cli, "sweep", str(_sweep_yaml(tmp_path, data)), "--out", out, "--num-cpus", "2"]
     first = own_session.start(cmd, env, stdout=open(tmp_path / "first.log", "w"), stderr=own_session.subprocess.STDOUT)
-    # Ctrl-C once the second trial (Offline-Online SAC) has its third checkpoint in the bucket. Not
-    # its first: Tune uploads a checkpoint before its driver registers it in the experiment state
-    # that a resume reads, and a Ctrl-C in between resumed the trial from day 0 (seen once in a
-    # clean clone); by the third upload the first is registered.
+    # Ctrl-C once a trial has its third checkpoint in the bucket, not its first: Tune uploads a
+    # checkpoint before its driver registers it in the experiment state a resume reads, and a
+    # Ctrl-C in between resumed the trial from day 0 (seen once in a clean clone).
     try:
         deadline = time.time() + 400
         while first.poll() is None and time.time() < deadline:
-            if any("_00001_" in k.split("/")[0] and "/checkpoint_000002/" in k for k in _keys(out)):
+            if any("/checkpoint_000002/" in k for k in _keys(out)):  # whichever trial Tune started first
                 break
             time.sleep(0.5)
         assert first.poll() is None, (tmp_path / "first.log").read_text()[-3000:]
@@ -148,13 +147,16 @@ def test_sweep_into_s3_resumes_from_the_bucket_and_reports_from_it(s3, tmp_path)
         assert table["day"].tolist() == list(range(DAYS))  # no gap, no day twice
         summary = json.loads(local_copy(f"{out}/{t['trial']}/summary.json").read_text())
         assert summary["checkpoint"].startswith(f"{out}/{t['trial']}/checkpoint_")
-    # Tune's state in the bucket: the second trial was restored from its checkpoint, not rerun. (Its
+    # Tune's state in the bucket: the interrupted trial was restored from its checkpoint. (Its
     # progress.csv there is not evidence: Tune 2.60 leaves a restored trial's session-1 copy.)
     mirror = location(out)
     mirror.pull()
     saved = own_session.saved_trials(mirror.local)
     assert [t["status"] for t in saved] == ["TERMINATED", "TERMINATED"]
-    assert saved[1]["since_restore"] < saved[1]["iteration"] == DAYS // 10, saved
+    assert all(t["iteration"] == DAYS // 10 for t in saved), saved
+    # Exactly one trial restored from its checkpoint in the bucket: the one the Ctrl-C interrupted
+    # (Tune may start either first; the other finished before it or started after the resume).
+    assert sorted(t["since_restore"] < t["iteration"] for t in saved) == [False, True], saved
 
     shutil.rmtree(s3[STAGE_ENV])
     report = own_session.run([*cli, "report", out], env, timeout=300)
