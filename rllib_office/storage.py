@@ -150,6 +150,11 @@ def parent_ref(ref: str) -> str:
     return ref.rstrip("/").rsplit("/", 1)[0] if is_uri(ref) else str(Path(ref).parent)
 
 
+def base_name(ref: str) -> str:
+    """The last part of a path or a URI (a checkpoint's or a trial's folder name)."""
+    return ref.rstrip("/").rsplit("/", 1)[-1]
+
+
 def exists(ref: str) -> bool:
     """Whether a file or folder is there, for a path or a URI."""
     if not is_uri(ref):

@@ -22,7 +22,7 @@ from typing import Any
 
 from rllib_office.errors import ConfigError, RunIncomplete
 from rllib_office.orchestration.config.sweep import PRETRAIN_CHECKPOINT, SEED, ResolvedSweep
-from rllib_office.storage import Location
+from rllib_office.storage import Location, base_name, parent_ref
 
 SWEEP_FILE, TRIALS_FILE = "sweep.json", "trials.json"
 TRIAL_FILE = "trial.json"  # in each trial folder: its label, group and parameters
@@ -54,12 +54,7 @@ def _pretrain_checkpoints(resolved: ResolvedSweep, out: Location, num_cpus: int 
         if p.checkpoints > len(every):
             raise ConfigError(f"pretrain.checkpoints: {p.checkpoints} asked, {run} has {len(every)}")
         chosen = evenly_spaced(every, p.checkpoints)
-    return {_name(c): c for c in chosen}, _name(final)
-
-
-def _name(ref: str) -> str:
-    """A checkpoint's folder name, for a path or a URI."""
-    return ref.rstrip("/").rsplit("/", 1)[-1]
+    return {base_name(c): c for c in chosen}, base_name(final)
 
 
 def make_missing_datasets(resolved: ResolvedSweep, progress: bool = True) -> list[Path]:
@@ -185,8 +180,8 @@ def run_sweep(
             tuner = tune.Tuner.restore(loc.tune_path, trainable=trainable, resume_errored=True)
         else:
             run_config = tune.RunConfig(
-                name=loc.ref.rstrip("/").rsplit("/", 1)[-1] if loc.uri else loc.local.name,
-                storage_path=loc.ref.rstrip("/").rsplit("/", 1)[0] if loc.uri else str(loc.local.parent),
+                name=base_name(loc.ref),
+                storage_path=parent_ref(loc.ref),
                 checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=_to_keep(resolved)),
                 failure_config=tune.FailureConfig(max_failures=0),
                 verbose=0,
@@ -212,7 +207,7 @@ def write_trials(constants: Any, grid: Any, out: Location) -> list[dict[str, Any
 
     index, errors = [], []
     for result in grid:
-        trial_dir = out.local / _name(result.path)  # Tune's trial folder, or its mirror for a URI
+        trial_dir = out.local / base_name(result.path)  # Tune's trial folder, or its mirror for a URI
         trial_dir.mkdir(parents=True, exist_ok=True)
         if result.config is None:  # its actor died in setup: Tune kept no config (--resume retries it)
             errors.append(f"{trial_dir.name}: {result.error}")
