@@ -48,15 +48,22 @@ def read_transitions(folders: str | list[str]) -> dict[str, np.ndarray]:
     return {k: np.concatenate([p[k] for p in parts]) for k in TRANSITION_COLUMNS}
 
 
+def transition_buffer(folders: str | list[str], seed: int) -> TransitionReplayBuffer:
+    """A replay buffer holding exactly the datasets' transitions, sampled with its own seed: the
+    pretraining's offline input, and balanced replay's offline share in the fine-tuning."""
+    columns = read_transitions(folders)
+    buffer = TransitionReplayBuffer(len(columns[Columns.REWARDS]), seed=seed)
+    buffer.add(columns)
+    return buffer
+
+
 class TransitionOfflineData(OfflineData):
     """OfflineData that samples uniformly from transitions read once into memory."""
 
     def __init__(self, config: Any) -> None:  # RLlib builds it with the algorithm's config
         self.config = config
         self.path = config.input_
-        columns = read_transitions(config.input_)
-        self.buffer = TransitionReplayBuffer(len(columns[Columns.REWARDS]), seed=config.seed or 0)
-        self.buffer.add(columns)
+        self.buffer = transition_buffer(config.input_, seed=config.seed or 0)
         # Attributes the Algorithm sets on its offline data (unused here: one local learner).
         self.locality_hints = None
         self.learner_handles = None

@@ -46,7 +46,7 @@ from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
 from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer, explore_actions
 from rllib_office.rl.module import SACMLPTorchRLModule
-from rllib_office.rl.offline_input import read_transitions
+from rllib_office.rl.offline_input import transition_buffer
 from rllib_office.rl.registration import register as register_envs
 from rllib_office.rl.replay import TransitionReplayBuffer, blended_sample, learner_batch
 from rllib_office.sim.baselines import tou_action
@@ -233,11 +233,8 @@ class OfficeSAC(SAC):
         settings = self.config.offline_replay
         if not settings or settings["fraction"] == 0:
             return None
-        columns = read_transitions(settings["input"])
         # Its own sampler stream, so blending leaves the real-day draws' sequence unchanged.
-        buffer = TransitionReplayBuffer(len(columns[Columns.REWARDS]), seed=(self.config.seed or 0) + 1)
-        buffer.add(columns)
-        return buffer
+        return transition_buffer(settings["input"], seed=(self.config.seed or 0) + 1)
 
     def _replay_sample(self, n_updates: int, batch_size: int) -> dict[str, np.ndarray]:
         """The rows of n_updates minibatches: real days only, or blended with the offline data."""
