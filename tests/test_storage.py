@@ -184,3 +184,27 @@ def test_two_trials_copying_one_checkpoint_at_once_both_get_it_whole(s3):
     assert sorted(p.name for p in (loc.local / "part").iterdir()) == sorted(f"{i}.bin" for i in range(20))
     assert all((loc.local / "part" / f"{i}.bin").read_bytes() == bytes([i]) * 1000 for i in range(20))
     assert not [p for p in loc.local.parent.iterdir() if p.name.startswith(".")]  # no temporary copy left
+
+
+def test_checking_a_run_in_the_bucket_copies_no_checkpoint(s3):
+    """Validating an init_from or a sweep's pretraining names the checkpoint where it is; only a
+    trial that loads it copies it to its node (final_checkpoint)."""
+    import shutil
+
+    from rllib_office.errors import ConfigError
+    from rllib_office.orchestration.training.train import SUMMARY, final_checkpoint, final_checkpoint_ref
+
+    run = location(f"s3://{BUCKET}/pre")
+    ckpt = f"{run.uri}/checkpoint_000002"
+    (run.local / "checkpoint_000002").mkdir(parents=True)
+    (run.local / "checkpoint_000002" / "rllib_checkpoint.json").write_text("{}")
+    (run.local / "checkpoint_000002" / "state.pkl").write_bytes(b"weights" * 1000)
+    (run.local / SUMMARY).write_text(json.dumps({"checkpoint": ckpt}))
+    run.push(skip=())
+    shutil.rmtree(run.local)
+    assert final_checkpoint_ref(run.uri) == ckpt
+    assert final_checkpoint_ref(ckpt) == ckpt
+    assert not (run.local / "checkpoint_000002").exists()  # checked in the bucket, not copied
+    assert (final_checkpoint(run.uri) / "state.pkl").read_bytes() == b"weights" * 1000
+    with pytest.raises(ConfigError, match="no summary.json"):
+        final_checkpoint_ref(f"s3://{BUCKET}/nothing")

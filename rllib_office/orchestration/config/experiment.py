@@ -347,9 +347,9 @@ class Experiment(ConfigModel):
                     f"experiment {self.name!r}: pretrain.dataset: {str(path)!r} holds no dataset; make it with `{make}`"
                 )
         if self.init_from is not None:
-            from rllib_office.orchestration.training.train import final_checkpoint
+            from rllib_office.orchestration.training.train import final_checkpoint_ref
 
-            final_checkpoint(self.init_from, field=f"experiment {self.name!r}: init_from")
+            final_checkpoint_ref(self.init_from, field=f"experiment {self.name!r}: init_from")
             self.offline_replay_dataset()
 
 

@@ -37,7 +37,7 @@ def _pretrain_checkpoints(resolved: ResolvedSweep, out: Location, num_cpus: int 
     """Train (or reuse) the pretraining; returns {checkpoint name: where it is} (a path, or a URI
     any node can read) and the final one's name."""
     from rllib_office.orchestration.config.experiment import Experiment
-    from rllib_office.orchestration.training.train import SUMMARY, final_checkpoint, run_experiment
+    from rllib_office.orchestration.training.train import SUMMARY, final_checkpoint_ref, run_experiment
     from rllib_office.storage import exists, local_copy
 
     p = resolved.sweep.pretrain
@@ -45,7 +45,7 @@ def _pretrain_checkpoints(resolved: ResolvedSweep, out: Location, num_cpus: int 
     if not exists(f"{run}/{SUMMARY}"):
         run_experiment(Experiment.model_validate(resolved.pretrain), run, num_cpus=num_cpus)
     summary = json.loads(local_copy(f"{run}/{SUMMARY}").read_text())
-    final_checkpoint(run)  # it is there (or this is one line naming what is missing)
+    final_checkpoint_ref(run)  # it is there (or one line names what is missing); nothing copied
     final = summary["checkpoint"]
     every = summary.get("checkpoints") or [final]
     if p.checkpoints == "final":

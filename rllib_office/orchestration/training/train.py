@@ -27,21 +27,31 @@ SUMMARY = "summary.json"
 
 
 def final_checkpoint(run: str | Path, field: str = "run") -> Path:
-    """The last checkpoint of a finished run folder (named in its summary.json), or `run` itself
-    when it is an algorithm checkpoint (the pretraining ablation picks one of several); for a
-    storage URI, its copy on this machine (rllib_office.storage.local_copy)."""
+    """The last checkpoint of a finished run folder on this machine: `final_checkpoint_ref`'s,
+    copied here first when it is a storage URI (rllib_office.storage.local_copy)."""
+    from rllib_office.storage import is_uri, local_copy
+
+    ref = final_checkpoint_ref(run, field)
+    return local_copy(ref) if is_uri(str(ref)) else Path(ref)
+
+
+def final_checkpoint_ref(run: str | Path, field: str = "run") -> str | Path:
+    """Where the last checkpoint of a finished run folder is (named in its summary.json), or `run`
+    itself when it is an algorithm checkpoint (the pretraining ablation picks one of several):
+    an absolute path, or a URI left where it is (checked to exist, never downloaded), so a
+    caller that only validates, or hands the reference to a trial, copies nothing."""
     from rllib_office.storage import exists, is_uri, local_copy
 
     ref = str(run)
     if is_uri(ref):
         if exists(f"{ref}/rllib_checkpoint.json"):
-            return local_copy(ref)
+            return ref
         if not exists(f"{ref}/{SUMMARY}"):
             raise ConfigError(f"{field}: {ref!r} is not a finished run (no {SUMMARY}); train it first")
         named = json.loads(local_copy(f"{ref}/{SUMMARY}").read_text())["checkpoint"]
         if not exists(named):
             raise ConfigError(f"{field}: checkpoint {named!r} named in {ref}/{SUMMARY} does not exist")
-        return local_copy(named)
+        return named
     run_dir = Path(ref).expanduser().resolve()  # Ray's checkpoint reader takes absolute paths only
     if (run_dir / "rllib_checkpoint.json").exists():
         return run_dir
@@ -50,7 +60,7 @@ def final_checkpoint(run: str | Path, field: str = "run") -> Path:
         raise ConfigError(f"{field}: {str(run_dir)!r} is not a finished run (no {SUMMARY}); train it first")
     named = json.loads(summary.read_text())["checkpoint"]
     if is_uri(named):  # a run trained into a URI and pulled here: its checkpoint stays there
-        return final_checkpoint(named, field)
+        return final_checkpoint_ref(named, field)
     ckpt = Path(named)
     if not ckpt.exists():
         raise ConfigError(f"{field}: checkpoint {str(ckpt)!r} named in {summary} does not exist")
@@ -119,7 +129,7 @@ def run_experiment(exp: Experiment, out: str | Path, *, num_cpus: int | None = N
         raise ConfigError(f"--out: {loc.ref} holds a run of another config; choose another folder")
     saved.write_text(json.dumps(exp.model_dump(mode="json"), indent=2))
     if exp.init_from:  # a missing or unfinished init_from fails here, in one line, before Ray starts
-        final_checkpoint(exp.init_from, "init_from")
+        final_checkpoint_ref(exp.init_from, "init_from")
 
     # The trial stops itself at the schedule's end and asks for its checkpoints (as a sweep's do).
     trainable = tune.with_resources(
