@@ -39,3 +39,20 @@ def test_the_docs_quote_the_committed_table_as_it_is(kept):
     assert rows
     missing = [row for row in rows if row not in DOCS]
     assert not missing, f"docs/ and README.md do not quote these rows of {kept.name}'s report: {missing}"
+
+
+def test_the_learning_benchmark_table_is_the_kept_runs_first_2000_days():
+    """docs/results.md's learning benchmark is scripts/learning_table.py over the kept runs, cut
+    at 2,000 real days: every row of the group table it prints is quoted there as it is."""
+    import runpy
+
+    script = runpy.run_path(str(ROOT / "scripts" / "learning_table.py"))
+    kept = [ROOT / "docs" / "results" / name for name in ("paper_figure", "two_stage")]
+    trials, skipped = script["load_trials"](kept, 2000)
+    assert skipped == 3 and len(trials) == 4 * 5 + 3  # two_stage's Online SAC repeats paper_figure's
+    assert all(len(t.days) == 2000 for t in trials)
+    _, groups = script["tables"](trials, 2000)
+    rows = script["markdown"](groups, index=True)[2:]
+    results = (ROOT / "docs" / "results.md").read_text()
+    missing = [row for row in rows if row not in results]
+    assert not missing, f"docs/results.md does not quote these learning-benchmark rows: {missing}"
