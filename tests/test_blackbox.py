@@ -17,9 +17,9 @@ import pytest
 
 from rllib_office.blackbox.controller import BlackBoxController
 from rllib_office.config_files import read_config
+from rllib_office.control.tables import DAY_COLUMNS
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.config.experiment import load_experiment
-from rllib_office.rl.bookkeeping import DAY_COLUMNS
 from rllib_office.sim.baselines import all_baselines
 from rllib_office.sim.scenario import load_scenario
 

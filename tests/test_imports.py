@@ -97,11 +97,13 @@ def test_cycle_finder_finds_a_cycle():
     assert find_cycle({"a": {"b"}, "b": set(), "c": {"a", "b"}}) is None
 
 
-def test_sim_and_planning_never_load_ray():
+def test_sim_planning_control_and_blackbox_never_load_ray():
+    """The simulator, the planning model, the controllers' shared tables and the black-box
+    controllers are numpy (and Optuna): none of them needs Ray to import or run."""
     code = (
         "import importlib, pkgutil, sys\n"
-        "import rllib_office.sim, rllib_office.planning\n"
-        "for pkg in (rllib_office.sim, rllib_office.planning):\n"
+        "import rllib_office.sim, rllib_office.planning, rllib_office.control, rllib_office.blackbox\n"
+        "for pkg in (rllib_office.sim, rllib_office.planning, rllib_office.control, rllib_office.blackbox):\n"
         "    for m in pkgutil.iter_modules(pkg.__path__, pkg.__name__ + '.'):\n"
         "        importlib.import_module(m.name)\n"
         "import gymnasium as gym\n"

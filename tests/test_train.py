@@ -15,11 +15,11 @@ import pandas as pd
 import pytest
 import torch
 
+from rllib_office.control.tables import DAY_COLUMNS
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.config.experiment import load_experiment
 from rllib_office.orchestration.training.train import run_experiment
 from rllib_office.orchestration.training.tune_files import read_results
-from rllib_office.rl.bookkeeping import DAY_COLUMNS
 from rllib_office.sim.env import OfficeEnv
 
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiments"

@@ -4,13 +4,13 @@
 `save_checkpoint`, `load_checkpoint`, `stop`), so the suite's Tune trial
 (orchestration/training/trial.py) holds it as it holds SAC, in `train` and in sweeps alike.
 Each day is billed by `OfficeEnv.step` (hence `Office.evaluate`, the one place money is
-computed) and logged with `bookkeeping.day_row`, so days.parquet and evals.parquet have SAC's
-columns; the evaluation deploys the incumbent on a private copy of the office.
+computed) and logged with `rllib_office.control.tables.day_row`, so days.parquet and
+evals.parquet have SAC's columns; the evaluation (`rllib_office.control.evaluation`, SAC's rule)
+deploys the incumbent on a private copy of the office. No Ray or torch is loaded here.
 """
 
 from __future__ import annotations
 
-import json
 import pickle
 from pathlib import Path
 from typing import Any
@@ -20,16 +20,17 @@ import numpy as np
 
 from rllib_office.blackbox.options import BlackBoxRun
 from rllib_office.blackbox.search import DaySearch
-from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
-from rllib_office.rl.sac import (
-    COUNTS_FILE,
-    DAYS_FILE,
+from rllib_office.control.evaluation import Evaluator
+from rllib_office.control.tables import (
+    DAY_COLUMNS,
     DEPLOYED_COST,
     EVAL_COST,
-    EVALS_FILE,
     PLANNING_DAYS,
     REAL_DAYS,
     SIMULATED_DAYS,
+    RowLog,
+    day_row,
+    write_tables,
 )
 from rllib_office.sim.env import OfficeEnv
 
@@ -59,8 +60,13 @@ class BlackBoxController:
         self.eval_env.reset(seed=exp.seed)
         self.search = DaySearch(exp)
         self.day_log = RowLog(DAY_COLUMNS)
-        self.eval_log = RowLog(DAY_COLUMNS)
+        self.evaluator = Evaluator(exp.blackbox.eval_every_days, exp.blackbox.eval_days)
         self.iteration = 0
+
+    @property
+    def eval_log(self) -> RowLog:
+        """The evaluations' table (the evaluator's)."""
+        return self.evaluator.log
 
     def train(self) -> dict[str, Any]:
         """One iteration: deploy, bill and tell its days; evaluate when due; the result."""
@@ -85,20 +91,12 @@ class BlackBoxController:
         }
 
     def _maybe_evaluate(self, new_days: int) -> None:
-        """The incumbent on the private office each time `eval_every_days` days have passed (as SAC)."""
-        b = self.exp.blackbox
-        days = len(self.day_log)
-        if days // b.eval_every_days == (days - new_days) // b.eval_every_days and len(self.eval_log):
+        """The incumbent on the private office each time `eval_every_days` days have passed (as
+        SAC). The office goes on from its last evaluation day (its points ignore the observation)."""
+        if not self.evaluator.due(len(self.day_log), new_days):
             return
         action = self.search.best_action().astype(np.float32)
-        rows = []
-        for _ in range(b.eval_days):
-            _, reward, terminated, truncated, info = self.eval_env.step(action)
-            rows.append(day_row(days, self.iteration, info, reward))
-            if terminated or truncated:
-                self.eval_env.reset()
-        mean = {k: float(np.mean([r[k] for r in rows])) for k in ("cost_usd", "energy_kwh", "co2_kg", "reward")}
-        self.eval_log.append(**{**rows[-1], **mean, "penalty": any(r["penalty"] for r in rows)})
+        self.evaluator.evaluate(self.eval_env, lambda _obs: action, None, len(self.day_log), self.iteration)
 
     # -- state -------------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:
@@ -124,10 +122,8 @@ class BlackBoxController:
         path = Path(checkpoint_dir)
         with (path / STATE_FILE).open("wb") as f:
             pickle.dump(self.get_state(), f)
-        self.day_log.write(path / DAYS_FILE)
-        self.eval_log.write(path / EVALS_FILE)
         counts = {REAL_DAYS: len(self.day_log), SIMULATED_DAYS: 0, PLANNING_DAYS: 0, "iteration": self.iteration}
-        (path / COUNTS_FILE).write_text(json.dumps(counts))
+        write_tables(path, self.day_log, self.eval_log, counts)
 
     def load_checkpoint(self, checkpoint_dir: str) -> None:
         with (Path(checkpoint_dir) / STATE_FILE).open("rb") as f:

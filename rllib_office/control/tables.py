@@ -1,12 +1,14 @@
-"""Every real day deployed, and every evaluation of the deterministic policy, as table rows.
+"""Every real day deployed, and every evaluation of the policy, as table rows; the files and
+result keys a controller reports them in.
 
-The logs live inside the algorithm's checkpointed state, so a run resumed from a checkpoint
+The logs live inside the controller's checkpointed state, so a run resumed from a checkpoint
 continues its tables exactly where the checkpoint left them: no day lost, none counted twice.
 Rows are built from the env's `info` (docs/simulator.md): the figures are never recomputed here.
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +17,14 @@ import pandas as pd
 
 # Columns of DIR/days.parquet and of DIR/evals.parquet (the README documents them).
 DAY_COLUMNS = ("day", "iteration", "points", "cost_usd", "energy_kwh", "co2_kg", "reward", "penalty")
+# The tables and counts inside each checkpoint (and, once a run ends, in its folder).
+DAYS_FILE, EVALS_FILE, COUNTS_FILE = "days.parquet", "evals.parquet", "office_counts.json"
+# Result keys of the suite (beside RLlib's): real days deployed and simulated days trained on.
+REAL_DAYS = "real_days"
+SIMULATED_DAYS = "simulated_days"
+PLANNING_DAYS = "planning_days"  # the planning model's days (part of simulated_days)
+EVAL_COST = "eval_cost_usd_per_day"  # the last evaluation's $/day
+DEPLOYED_COST = "deployed_cost_usd_per_day"  # this iteration's real days' mean $/day
 
 
 class RowLog:
@@ -63,3 +73,12 @@ def day_row(day: int, iteration: int, info: dict[str, Any], reward: float) -> di
         "reward": float(reward),
         "penalty": bool(info["penalty"]),
     }
+
+
+def write_tables(folder: Path, days: RowLog, evals: RowLog, counts: dict[str, int]) -> None:
+    """A checkpoint's tables as they stand, and its counts (real, simulated, planning days and
+    the iteration): what `rllib-office report` and a finished run's folder read."""
+    folder = Path(folder)
+    days.write(folder / DAYS_FILE)
+    evals.write(folder / EVALS_FILE)
+    (folder / COUNTS_FILE).write_text(json.dumps(counts))

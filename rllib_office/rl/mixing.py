@@ -36,12 +36,12 @@ import numpy as np
 import torch
 from ray.rllib.core.columns import Columns
 
+from rllib_office.control.tables import day_row
 from rllib_office.planning.config import PlanningModelConfig
 from rllib_office.planning.env import PlanningEnv
 from rllib_office.planning.fit import data_days, fit_planning_model, office_of
 from rllib_office.planning.model import PlanningModel
 from rllib_office.planning.schedule import BlendSchedule
-from rllib_office.rl.bookkeeping import day_row
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.env import OfficeEnv
 from rllib_office.sim.scenario import HOURS

@@ -11,7 +11,6 @@ With `planning` set (DAgger SAC), each online iteration also adds the planning-m
 
 from __future__ import annotations
 
-import json
 import math
 import pickle
 from pathlib import Path
@@ -41,7 +40,18 @@ from ray.rllib.utils.metrics import (
     TIMERS,
 )
 
-from rllib_office.rl.bookkeeping import DAY_COLUMNS, RowLog, day_row
+from rllib_office.control.evaluation import Evaluator
+from rllib_office.control.tables import (
+    DAY_COLUMNS,
+    DEPLOYED_COST,
+    EVAL_COST,
+    PLANNING_DAYS,
+    REAL_DAYS,
+    SIMULATED_DAYS,
+    RowLog,
+    write_tables,
+)
+from rllib_office.rl.day_batch import DayBatch
 from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
 from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer, explore_actions
@@ -51,10 +61,7 @@ from rllib_office.rl.registration import register as register_envs
 from rllib_office.rl.replay import TransitionReplayBuffer, blended_sample, learner_batch
 from rllib_office.sim.baselines import tou_action
 
-# Result keys of the suite (beside RLlib's): real days deployed and simulated days trained on.
-REAL_DAYS = "real_days"
-SIMULATED_DAYS = "simulated_days"
-PLANNING_DAYS = "planning_days"  # the planning model's days (part of simulated_days)
+# Result keys of DAgger's blending (beside rllib_office.control.tables's, which every controller reports).
 PLANNING_RATIO = "planning_ratio"  # M_i of the last blending iteration
 PLANNING_SAMPLING_TIMER = "planning_sampling"
 PLANNING_DIR = "planning_model"  # the planning model inside a checkpoint (PlanningModel.save)
@@ -78,10 +85,7 @@ _ENSEMBLE_METRICS = {
     "screened_days": SCREENED_DAYS,
     "screened_out": SCREENED_OUT,
 }
-EVAL_COST = "eval_cost_usd_per_day"
-DEPLOYED_COST = "deployed_cost_usd_per_day"
 OFFICE = "office"  # key of the suite's own state inside the algorithm's checkpointed state
-DAYS_FILE, EVALS_FILE, COUNTS_FILE = "days.parquet", "evals.parquet", "office_counts.json"
 MODULE_COMPONENT = f"{COMPONENT_LEARNER_GROUP}/{COMPONENT_LEARNER}/{COMPONENT_RL_MODULE}"
 
 
@@ -209,7 +213,7 @@ class OfficeSAC(SAC):
     def setup(self, config: AlgorithmConfig) -> None:
         super().setup(config)
         self.day_log = RowLog(DAY_COLUMNS)
-        self.eval_log = RowLog(DAY_COLUMNS)
+        self.evaluator = Evaluator(self.config.eval_every_days, self.config.eval_days)
         self._update_credit = 0.0
         self._simulated_days = 0
         self._eval_env: gym.Env | None = None
@@ -309,11 +313,11 @@ class OfficeSAC(SAC):
                 episodes, env_runner_results = self._sample_days()
                 self.metrics.aggregate(env_runner_results, key=ENV_RUNNER_RESULTS)
         with self.metrics.log_time((TIMERS, REPLAY_BUFFER_ADD_DATA_TIMER)):
-            columns, costs = screened if screened is not None else self._record_days(episodes)
-            self.local_replay_buffer.add(columns)
-        new_days = len(costs)
-        if costs:
-            self.metrics.log_value(DEPLOYED_COST, float(np.mean(costs)), window=1)
+            days = screened if screened is not None else self._record_days(episodes)
+            self.local_replay_buffer.add(days.columns())
+        new_days = len(days)
+        if new_days:
+            self.metrics.log_value(DEPLOYED_COST, float(np.mean(days.costs)), window=1)
         planning_days = self._add_planning_days(new_days)
         if self._deployed_days() >= self.config.learning_starts_days:
             self._update_credit += self.config.updates_per_day * (new_days + planning_days)
@@ -356,7 +360,7 @@ class OfficeSAC(SAC):
         exploring = self._real_days() < cfg.learning_starts_days or self.iteration % cfg.explore_every_iterations == 0
         return isinstance(self.mixer, EnsembleMixer) and self.mixer.screens and exploring
 
-    def _deploy_screened(self) -> tuple[dict[str, np.ndarray], list[float]]:
+    def _deploy_screened(self) -> DayBatch:
         """This iteration's real days, each chosen by the model's screen (EnsembleMixer.screen) among
         `screen_candidates` draws of the exploration policy, and deployed by the driver on its own
         copy of the target office (the env runners sit these iterations out: they cannot ask the
@@ -367,36 +371,17 @@ class OfficeSAC(SAC):
             self._screen_obs = self._screen_env.reset(seed=cfg.seed)[0]
         env, rule = self._screen_env, self.mixer.screen_rule
         tou = tou_action(env.scenario).astype(np.float32)
-        names = (Columns.OBS, Columns.ACTIONS, Columns.REWARDS, Columns.NEXT_OBS, Columns.TERMINATEDS)
-        out: dict[str, list[Any]] = {k: [] for k in names}
-        costs, points, demand = [], [], []
+        days = DayBatch(self.day_log, self.iteration)
         for _ in range(cfg.num_envs_per_env_runner * max(1, cfg.num_env_runners)):
             obs = self._screen_obs
             candidates = explore_actions(self.module, np.repeat(obs[None], rule.candidates, axis=0), env.action_space)
             deterministic = np.clip(self.deterministic_actions(obs)[0], -1.0, 1.0).astype(np.float32)
             action = self.mixer.screen(self._real_days(), candidates, deterministic, tou)
             next_obs, reward, terminated, truncated, info = env.step(action)
-            for k, v in zip(names, (obs, action, reward, next_obs, terminated), strict=True):
-                out[k].append(v)
-            self.day_log.append(**day_row(self._real_days(), self.iteration, info, reward))
-            costs.append(float(info["cost_usd"]))
-            points.append(info["points"])
-            demand.append(info["demand_wh"])
+            days.add(obs, action, reward, next_obs, terminated, info)
             self._screen_obs = env.reset()[0] if terminated or truncated else next_obs
-        self.mixer.observe(np.stack(points), np.stack(demand))
-        # RLlib counts an iteration's sampled steps from the env runners' metrics (an iteration
-        # repeats training_step until min_sample_timesteps_per_iteration): count these days there.
-        runner = self.env_runner_group.local_env_runner
-        runner._increase_sampled_metrics(len(costs), len(costs))
-        self.metrics.aggregate([runner.get_metrics()], key=ENV_RUNNER_RESULTS)
-        columns = {
-            Columns.OBS: np.stack(out[Columns.OBS]).astype(np.float32),
-            Columns.ACTIONS: np.stack(out[Columns.ACTIONS]).astype(np.float32),
-            Columns.REWARDS: np.asarray(out[Columns.REWARDS], np.float32),
-            Columns.NEXT_OBS: np.stack(out[Columns.NEXT_OBS]).astype(np.float32),
-            Columns.TERMINATEDS: np.asarray(out[Columns.TERMINATEDS], np.bool_),
-        }
-        return columns, costs
+        self._observed(days)
+        return days
 
     def _add_planning_days(self, real_days: int) -> int:
         """The mixer's planning days for this iteration's real days, into the replay buffer."""
@@ -441,64 +426,43 @@ class OfficeSAC(SAC):
             )
         self.metrics.aggregate(results, key=LEARNER_RESULTS)
 
-    def _record_days(self, episodes: list[Any]) -> tuple[dict[str, np.ndarray], list[float]]:
-        """Transitions of the sampled episode chunks, and one day-table row per env step."""
-        obs, actions, rewards, next_obs, terminateds, costs, points, demand = [], [], [], [], [], [], [], []
-        for ep in episodes:
-            o = np.asarray(ep.get_observations(), np.float32)
-            infos = ep.get_infos()
-            r = ep.get_rewards()
-            for t in range(len(ep)):
-                obs.append(o[t])
-                next_obs.append(o[t + 1])
-                actions.append(np.asarray(ep.get_actions(t), np.float32))
-                rewards.append(float(r[t]))
-                terminateds.append(bool(ep.is_terminated and t == len(ep) - 1))
-                info = infos[t + 1]
-                self.day_log.append(**day_row(self._real_days(), self.iteration, info, r[t]))
-                costs.append(float(info["cost_usd"]))
-                points.append(info["points"])
-                demand.append(info["demand_wh"])
-        if self.mixer is not None and points:
-            self.mixer.observe(np.stack(points), np.stack(demand))
+    def _record_days(self, episodes: list[Any]) -> DayBatch:
+        """The sampled episode chunks: their transitions, and one day-table row per env step."""
+        days = DayBatch(self.day_log, self.iteration)
+        days.add_episodes(episodes)
+        self._observed(days)
+        return days
+
+    def _observed(self, days: DayBatch) -> None:
+        """Deployed days are counted where RLlib counts them, and the planning model sees them."""
+        if self.mixer is not None and len(days):
+            self.mixer.observe(*days.model_data())
         # RLlib counts an iteration's sampled steps from the env runners' metrics (an iteration
         # repeats training_step until min_sample_timesteps_per_iteration): count these days there.
         runner = self.env_runner_group.local_env_runner
-        runner._increase_sampled_metrics(len(costs), len(costs))
+        runner._increase_sampled_metrics(len(days), len(days))
         self.metrics.aggregate([runner.get_metrics()], key=ENV_RUNNER_RESULTS)
-        columns = {
-            Columns.OBS: np.stack(obs),
-            Columns.ACTIONS: np.stack(actions),
-            Columns.REWARDS: np.asarray(rewards, np.float32),
-            Columns.NEXT_OBS: np.stack(next_obs),
-            Columns.TERMINATEDS: np.asarray(terminateds, np.bool_),
-        }
-        return columns, costs
 
     def _maybe_evaluate(self, new_days: int) -> None:
         """Evaluate the deterministic policy each time `eval_every_days` real days have passed."""
-        every = self.config.eval_every_days
-        days = self._real_days()
-        if days // every == (days - new_days) // every and len(self.eval_log):
-            return
-        self.evaluate_policy()
+        if self.evaluator.due(self._real_days(), new_days):
+            self.evaluate_policy()
 
     def evaluate_policy(self) -> dict[str, Any]:
-        """Deploy the deterministic policy on a private copy of the env (never counted as data)."""
+        """Deploy the deterministic policy on a private copy of the env (never counted as data),
+        from its seeded first day each time (rllib_office.control.evaluation)."""
         env = self._target_env()
         obs, _ = env.reset(seed=self.config.seed)
-        rows = []
-        for _ in range(self.config.eval_days):
-            action = self.deterministic_actions(obs)[0]
-            obs, reward, terminated, truncated, info = env.step(action)
-            rows.append(day_row(self._real_days(), self.iteration, info, reward))
-            if terminated or truncated:
-                obs, _ = env.reset()
-        mean = {k: float(np.mean([r[k] for r in rows])) for k in ("cost_usd", "energy_kwh", "co2_kg", "reward")}
-        row = {**rows[-1], **mean, "penalty": any(r["penalty"] for r in rows)}
-        self.eval_log.append(**row)
+        row = self.evaluator.evaluate(
+            env, lambda o: self.deterministic_actions(o)[0], obs, self._real_days(), self.iteration
+        )
         self.metrics.log_value(EVAL_COST, row["cost_usd"], window=1)
         return row
+
+    @property
+    def eval_log(self) -> RowLog:
+        """The evaluations' table (the evaluator's)."""
+        return self.evaluator.log
 
     def _log_counts(self) -> None:
         self.metrics.log_value(REAL_DAYS, self._real_days(), reduce="max", window=1)
@@ -515,15 +479,13 @@ class OfficeSAC(SAC):
     def save_checkpoint(self, checkpoint_dir: str) -> None:
         """RLlib's checkpoint, plus the day and evaluation tables as they stand at this point."""
         super().save_checkpoint(checkpoint_dir)
-        self.day_log.write(Path(checkpoint_dir) / DAYS_FILE)
-        self.eval_log.write(Path(checkpoint_dir) / EVALS_FILE)
         counts = {
             REAL_DAYS: self._real_days(),
             SIMULATED_DAYS: self._simulated_days,
             PLANNING_DAYS: self.mixer.planning_days if self.mixer else 0,
             "iteration": self.iteration,
         }
-        (Path(checkpoint_dir) / COUNTS_FILE).write_text(json.dumps(counts))
+        write_tables(Path(checkpoint_dir), self.day_log, self.eval_log, counts)
         if isinstance(self.mixer, EnsembleMixer):
             self.mixer.save(Path(checkpoint_dir) / ENSEMBLE_DIR)
         elif self.mixer is not None and self.mixer.model is not None:

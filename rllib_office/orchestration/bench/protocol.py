@@ -89,7 +89,7 @@ def torch_protocol(exp: Experiment, seed: int = 0) -> tuple[float, int, int]:
     module docstring)."""
     import torch
 
-    from rllib_office.rl.bookkeeping import day_row
+    from rllib_office.control.tables import day_row
     from rllib_office.rl.torch_reference import TorchSAC
     from rllib_office.sim.env import OfficeEnv
 

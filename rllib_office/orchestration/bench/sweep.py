@@ -70,7 +70,7 @@ def trial_time(exp: Experiment, rows: list[dict]) -> tuple[float, dict]:
     """A trial of `exp`'s predicted training time from a shorter trial's rows: the measured time up
     to its steady start, then seconds per real day and per planning day fitted (least squares)
     on its steady rows, times the days the full trial adds."""
-    from rllib_office.rl.sac import PLANNING_DAYS, REAL_DAYS
+    from rllib_office.control.tables import PLANNING_DAYS, REAL_DAYS
 
     real = np.array([r[REAL_DAYS] for r in rows], float)
     plan = np.array([r.get(PLANNING_DAYS, 0) for r in rows], float)

@@ -144,11 +144,11 @@ def run_sweep(
     index (trials.json)."""
     from ray import tune
 
+    from rllib_office.control.tables import REAL_DAYS
     from rllib_office.orchestration.training.train import progress_callback
     from rllib_office.orchestration.training.trial import SweepConstants, SweepTrial
     from rllib_office.orchestration.training.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
-    from rllib_office.rl.sac import REAL_DAYS
     from rllib_office.storage import location
 
     loc = location(out)
@@ -200,9 +200,9 @@ def run_sweep(
 
 def write_trials(constants: Any, grid: Any, out: Location) -> list[dict[str, Any]]:
     """Each finished trial's tables and summary into its folder; the index into trials.json."""
+    from rllib_office.control.tables import COUNTS_FILE, SIMULATED_DAYS
     from rllib_office.orchestration.training.train import finish_run
     from rllib_office.orchestration.training.trial import NODE_ID, NODE_IP
-    from rllib_office.rl.sac import COUNTS_FILE, SIMULATED_DAYS
     from rllib_office.storage import local_copy
 
     index, errors = [], []

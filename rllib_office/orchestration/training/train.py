@@ -4,7 +4,7 @@ Layout of a run folder `DIR` (`rllib-office train CONFIG --out DIR`):
 
     DIR/experiment.json   the validated experiment config
     DIR/tune/NAME/        Ray Tune's experiment folder (trials, checkpoints; `tune ls` reads it)
-    DIR/days.parquet      every real day deployed (rllib_office.rl.bookkeeping.DAY_COLUMNS)
+    DIR/days.parquet      every real day deployed (rllib_office.control.tables.DAY_COLUMNS)
     DIR/evals.parquet     every evaluation of the deterministic policy (same columns)
     DIR/summary.json      the scores (rllib_office.orchestration.scoring) and the checkpoints
     DIR/planning_model/   DAgger runs: the planning model (rllib_office.planning.model), from the final checkpoint
@@ -188,9 +188,10 @@ def _bar_label(exp: Experiment) -> str:
 def finish_run(exp: Experiment, out: Path, ckpt: Path, wall_time_s: float, extra: dict | None = None) -> dict:
     """Copy the tables of a run's final checkpoint into `out` and write its summary.json there
     (a sweep calls it for each trial's folder)."""
+    from rllib_office.control.tables import COUNTS_FILE, DAYS_FILE, EVALS_FILE, SIMULATED_DAYS
     from rllib_office.orchestration.scoring import run_summary
     from rllib_office.planning.model import METADATA_FILE
-    from rllib_office.rl.sac import COUNTS_FILE, DAYS_FILE, ENSEMBLE_DIR, EVALS_FILE, PLANNING_DIR, SIMULATED_DAYS
+    from rllib_office.rl.sac import ENSEMBLE_DIR, PLANNING_DIR
 
     for name in (DAYS_FILE, EVALS_FILE):
         shutil.copyfile(ckpt / name, out / name)
@@ -238,7 +239,7 @@ class Schedule(NamedTuple):
 
 def schedule(exp: Experiment) -> Schedule:
     """Online (and black-box) runs stop at their real days; pretraining after its epochs' iterations."""
-    from rllib_office.rl.sac import REAL_DAYS, SIMULATED_DAYS
+    from rllib_office.control.tables import REAL_DAYS, SIMULATED_DAYS
 
     o = exp.online or exp.blackbox
     if o is not None:
