@@ -128,19 +128,19 @@ def test_balanced_replay_draws_its_share_of_every_batch_from_the_pretrainings_da
     dataset = read_transitions(summary_dataset(pre_dir))
     algo = algorithm_config(exp, init_weights=pre["checkpoint"]).build_algo()
     try:
-        assert len(algo.offline_replay_buffer) == len(dataset[Columns.REWARDS])
+        assert len(algo.input.offline) == len(dataset[Columns.REWARDS])
         while algo._real_days() < exp.online.learning_starts_days + exp.online.days_per_iteration:
             algo.train()  # updates ran on blended batches
         real = {a.tobytes() for a in algo.local_replay_buffer.in_order()[Columns.ACTIONS]}
         offline = {a.tobytes() for a in dataset[Columns.ACTIONS]}
         state = algo.get_state()
         b = exp.sac.batch_size
-        rows = algo._replay_sample(3, b)[Columns.ACTIONS]
+        rows = algo.input.sample(3, b)[Columns.ACTIONS]
         from_offline = np.array([a.tobytes() in offline for a in rows]).reshape(3, b)
         assert all(a.tobytes() in real or a.tobytes() in offline for a in rows)
         assert (from_offline.sum(axis=1) == round(0.25 * b)).all()  # every minibatch, its share
         algo.set_state(state)  # the offline draws resume where the checkpoint left them
-        np.testing.assert_array_equal(algo._replay_sample(3, b)[Columns.ACTIONS], rows)
+        np.testing.assert_array_equal(algo.input.sample(3, b)[Columns.ACTIONS], rows)
     finally:
         algo.stop()
     plain = load_experiment(EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": str(pre_dir)})

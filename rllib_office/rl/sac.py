@@ -51,6 +51,7 @@ from rllib_office.control.tables import (
     RowLog,
     write_tables,
 )
+from rllib_office.rl.blending_input import BlendingInput
 from rllib_office.rl.day_batch import DayBatch
 from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
@@ -58,7 +59,7 @@ from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer, explore_actions
 from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.offline_input import transition_buffer
 from rllib_office.rl.registration import register as register_envs
-from rllib_office.rl.replay import TransitionReplayBuffer, blended_sample, learner_batch
+from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
 from rllib_office.sim.baselines import tou_action
 
 # Result keys of DAgger's blending (beside rllib_office.control.tables's, which every controller reports).
@@ -220,7 +221,12 @@ class OfficeSAC(SAC):
         self._screen_env: gym.Env | None = None  # the driver's copy of the office for screened days
         self._screen_obs: np.ndarray | None = None
         self.mixer = _mixer(self.config.planning) if self.config.planning else None
-        self.offline_replay_buffer = self._offline_replay_buffer()
+        # Online, every minibatch comes through the blending input (real, planning, offline rows).
+        self.input: BlendingInput | None = None
+        if self.local_replay_buffer is not None:
+            fraction = self.config.offline_replay["fraction"] if self.config.offline_replay else 0.0
+            offline = self._offline_replay_buffer()
+            self.input = BlendingInput(self.local_replay_buffer, self.mixer, offline, fraction)
         if self.config.initial_weights:
             self.load_module_weights(self.config.initial_weights)
 
@@ -239,13 +245,6 @@ class OfficeSAC(SAC):
             return None
         # Its own sampler stream, so blending leaves the real-day draws' sequence unchanged.
         return transition_buffer(settings["input"], seed=(self.config.seed or 0) + 1)
-
-    def _replay_sample(self, n_updates: int, batch_size: int) -> dict[str, np.ndarray]:
-        """The rows of n_updates minibatches: real days only, or blended with the offline data."""
-        if self.offline_replay_buffer is None:
-            return self.local_replay_buffer.sample(n_updates * batch_size)
-        fraction = self.config.offline_replay["fraction"]
-        return blended_sample(self.local_replay_buffer, self.offline_replay_buffer, n_updates, batch_size, fraction)
 
     # -- weights -----------------------------------------------------------------------------
     @override(SAC)
@@ -314,7 +313,7 @@ class OfficeSAC(SAC):
                 self.metrics.aggregate(env_runner_results, key=ENV_RUNNER_RESULTS)
         with self.metrics.log_time((TIMERS, REPLAY_BUFFER_ADD_DATA_TIMER)):
             days = screened if screened is not None else self._record_days(episodes)
-            self.local_replay_buffer.add(days.columns())
+            self.input.add_real(days)
         new_days = len(days)
         if new_days:
             self.metrics.log_value(DEPLOYED_COST, float(np.mean(days.costs)), window=1)
@@ -326,7 +325,7 @@ class OfficeSAC(SAC):
             if n_updates:
                 batch_size = self.config.train_batch_size_per_learner
                 with self.metrics.log_time((TIMERS, REPLAY_BUFFER_SAMPLE_TIMER)):
-                    batch = learner_batch(self._replay_sample(n_updates, batch_size))
+                    batch = learner_batch(self.input.sample(n_updates, batch_size))
                 self._learn(batch, batch_size)
                 with self.metrics.log_time((TIMERS, SYNCH_WORKER_WEIGHTS_TIMER)):
                     self.env_runner_group.sync_weights(
@@ -384,15 +383,11 @@ class OfficeSAC(SAC):
         return days
 
     def _add_planning_days(self, real_days: int) -> int:
-        """The mixer's planning days for this iteration's real days, into the replay buffer."""
+        """The mixer's planning days for this iteration's real days (the blending input's)."""
         if self.mixer is None:
             return 0
         with self.metrics.log_time((TIMERS, PLANNING_SAMPLING_TIMER)):
-            columns = self.mixer.sample(self.module, real_days)
-        if columns is None:
-            return 0
-        self.local_replay_buffer.add(columns)
-        n = len(columns[Columns.REWARDS])
+            n = self.input.add_planning(self.module, real_days)
         self._simulated_days += n
         return n
 
@@ -434,9 +429,7 @@ class OfficeSAC(SAC):
         return days
 
     def _observed(self, days: DayBatch) -> None:
-        """Deployed days are counted where RLlib counts them, and the planning model sees them."""
-        if self.mixer is not None and len(days):
-            self.mixer.observe(*days.model_data())
+        """Deployed days are counted where RLlib counts them."""
         # RLlib counts an iteration's sampled steps from the env runners' metrics (an iteration
         # repeats training_step until min_sample_timesteps_per_iteration): count these days there.
         runner = self.env_runner_group.local_env_runner
@@ -499,9 +492,7 @@ class OfficeSAC(SAC):
             "evals": self.eval_log.get_state(),
             "update_credit": self._update_credit,
             "simulated_days": self._simulated_days,
-            "replay": self.local_replay_buffer.get_state() if self.local_replay_buffer else None,
-            "mixer": self.mixer.get_state() if self.mixer else None,
-            "offline_replay_rng": self.offline_replay_buffer.rng_state() if self.offline_replay_buffer else None,
+            **(self.input.get_state() if self.input else {"replay": None, "mixer": None}),
         }
         return state
 
@@ -515,12 +506,8 @@ class OfficeSAC(SAC):
         self.eval_log.set_state(office["evals"])
         self._update_credit = float(office["update_credit"])
         self._simulated_days = int(office["simulated_days"])
-        if office["replay"] is not None and self.local_replay_buffer is not None:
-            self.local_replay_buffer.set_state(office["replay"])
-        if office.get("mixer") is not None and self.mixer is not None:
-            self.mixer.set_state(office["mixer"])
-        if office.get("offline_replay_rng") is not None and self.offline_replay_buffer is not None:
-            self.offline_replay_buffer.set_rng_state(office["offline_replay_rng"])
+        if self.input is not None:
+            self.input.set_state(office)
 
 
 def _mixer(settings: dict[str, Any]) -> PlanningMixer | EnsembleMixer:
