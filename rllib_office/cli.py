@@ -355,14 +355,15 @@ def report(
 def export(
     sweep_dir: str = typer.Argument(..., help="A finished sweep folder or storage URI (rllib-office sweep --out)."),
     dest: Path = typer.Argument(..., help="Where to keep its tables, e.g. docs/results/NAME."),
+    add: bool = typer.Option(False, "--add", help="Add its trials to those of the same sweep kept in DEST."),
 ) -> None:
     """Copy a sweep's tables and summaries (no checkpoints) so `rllib-office report DEST` regenerates its report."""
-    from rllib_office.orchestration.report.export import export_tables
+    from rllib_office.orchestration.report.export import add_tables, export_tables
     from rllib_office.storage import location
 
     loc = location(sweep_dir)
     loc.pull()
-    trials = export_tables(loc.local, dest)
+    trials = add_tables(loc.local, dest) if add else export_tables(loc.local, dest)
     typer.echo(f"{len(trials)} trials' tables in {dest}; rllib-office report {dest} regenerates the report")
 
 
