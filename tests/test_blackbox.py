@@ -59,12 +59,27 @@ def test_each_optimizer_is_reproducible_per_seed(kind):
     assert a["cost_usd"].iloc[0] == pytest.approx(tou.usd_per_day)
 
 
-@pytest.mark.parametrize("kind", list(SHORT))
-def test_restored_state_continues_bit_for_bit(kind, tmp_path):
-    """The search (study, sampler RNG), tables and offices in a checkpoint: the same days follow."""
-    exp = load_experiment(EXPERIMENTS / f"{kind}_smoke.yaml", SHORT[kind])
+CONTEXTUAL = {"blackbox": {**SHORT["cmaes"]["blackbox"], "context": "observation"}, "scenario": "officelearn-2021-rtp"}
+
+
+@pytest.mark.parametrize(
+    ("kind", "scenario", "extra"),
+    [
+        *((k, "officelearn-2021", {}) for k in SHORT),
+        ("cmaes", "officelearn-2021-noisy", {}),
+        ("cmaes", "officelearn-2021-rtp", {}),
+        ("cmaes", "officelearn-2021-rtp", CONTEXTUAL),
+    ],
+    ids=[*SHORT, "cmaes-noisy", "cmaes-rtp", "cmaes-rtp-per-profile"],
+)
+def test_restored_state_continues_bit_for_bit(kind, scenario, extra, tmp_path):
+    """The search (study, sampler RNG), tables and offices in a checkpoint: the same days follow,
+    on a noisy office (its draws) and a real-time-price one (the day's pending price profile) too,
+    with one search or one per profile."""
+    over = {**SHORT[kind], "scenario": scenario, **extra}
+    exp = load_experiment(EXPERIMENTS / f"{kind}_smoke.yaml", over)
     n = exp.blackbox.real_days // exp.blackbox.days_per_iteration
-    whole = _days(kind, SHORT[kind])
+    whole = _days(kind, over)
     first = BlackBoxController(exp.blackbox_run())
     for _ in range(n // 2):
         first.train()
@@ -156,6 +171,8 @@ def test_resume_after_kill_gives_the_uninterrupted_days(tmp_path):
         ("random_search_smoke.yaml", {"sac": read_config(EXPERIMENTS / "sac_protocol.yaml")["sac"]}, "takes no `sac`"),
         ("online_sac_smoke.yaml", {"sac": {"target_entropy": "low"}}, "sac.target_entropy"),
         ("online_sac_smoke.yaml", {"online": {"explore_every_iterations": 0}}, "online.explore_every_iterations"),
+        ("cmaes_smoke.yaml", {"blackbox": {"context": "observation"}}, "shows one fixed tariff: use context 'none'"),
+        ("cmaes_smoke.yaml", {"blackbox": {"context": "price"}}, "blackbox.context"),
     ],
 )
 def test_bad_options_fail_in_one_line(name, overrides, field):
@@ -212,3 +229,36 @@ def test_cmaes_runs_on_the_real_time_price_office():
     first = np.asarray(days["points"].iloc[0])
     mean_tou = scenario.points_max / 2 * (np.clip(scenario.tariff_catalogue.mean(axis=0), -1, 1) + 1)
     np.testing.assert_allclose(first, mean_tou)  # the first candidate: TOU of the mean tariff
+
+
+def test_contextual_search_keeps_one_search_per_price_profile():
+    """blackbox.context: observation on the rtp office: each profile's days go to its own search,
+    whose first candidate is TOU of that profile's tariff; the evaluation deploys each day the
+    incumbent of that day's profile."""
+    from rllib_office.sim.env import OfficeEnv
+
+    exp = load_experiment(
+        EXPERIMENTS / "cmaes_smoke.yaml", {**CONTEXTUAL, "blackbox": {**CONTEXTUAL["blackbox"], "real_days": 200}}
+    )
+    c = BlackBoxController(exp.blackbox_run())
+    for _ in range(200 // exp.blackbox.days_per_iteration):
+        c.train()
+    days = c.day_log.frame()
+    office = OfficeEnv("officelearn-2021-rtp")  # the same draws: the profiles of the run's days, in order
+    office.reset(seed=exp.seed)
+    profiles = []
+    for _ in range(200):
+        profiles.append(office.step(np.zeros(10, np.float32))[4]["profile"])
+        office.reset()
+    scenario = load_scenario("officelearn-2021-rtp")
+    catalogue = scenario.tariff_catalogue
+    assert len(c.search.searches) == len(set(profiles)) > 10
+    by_profile = {k: np.array(profiles) == k for k in set(profiles)}
+    for key, search in c.search.searches.items():
+        k = next(k for k in set(profiles) if np.array_equal(np.asarray(catalogue[k], np.float32).tobytes(), key))
+        assert search.days == by_profile[k].sum()  # told only its own profile's days
+        first = np.asarray(days["points"][by_profile[k]].iloc[0])
+        tou = scenario.points_max / 2 * (np.clip(np.asarray(catalogue[k], np.float32), -1, 1) + 1)
+        np.testing.assert_allclose(first, tou, rtol=1e-6)  # started from TOU of its own tariff
+    incumbents = {k: c.search.best_action(np.asarray(catalogue[k], np.float32)) for k in set(profiles)}
+    assert len({a.tobytes() for a in incumbents.values()}) == len(incumbents)  # one per profile

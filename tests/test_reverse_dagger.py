@@ -272,3 +272,30 @@ def test_resume_after_kill_continues_the_ensemble_and_the_schedule(tmp_path):
     exp = load_experiment(SMOKE, {"online": {"real_days": 200}, "ensemble": {"screen_candidates": 4}})
     _check_schedule_and_ensemble(exp, run)  # records cover every day once: the ensemble continued
     _check_screening(exp, run)  # ... and so does the screening, its records and its count
+
+
+def test_a_checkpoint_carries_the_screened_days_office(ray_session):
+    """On a noisy office the screened days draw from the driver's copy of the office: a restored
+    run continues its draws and its pending day (it started a fresh office before)."""
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+
+    over = {"scenario": "officelearn-2021-noisy", "online": {"real_days": 100}, "ensemble": {"screen_candidates": 4}}
+    exp = load_experiment(SMOKE, over)
+    algo = algorithm_config(exp).build_algo()
+    other = algorithm_config(exp).build_algo()
+    try:
+        while algo._screen_env is None:
+            algo.train()
+        for _ in range(2):
+            algo.train()
+        state = algo.get_state()
+        saved = algo._screen_env.day_state()
+        assert other._screen_env is None
+        other.set_state(state)
+        restored = other._screen_env.day_state()
+        assert restored["np_random"] == saved["np_random"] and restored["profile"] == saved["profile"]
+        np.testing.assert_array_equal(restored["prev_demand"], saved["prev_demand"])
+        np.testing.assert_array_equal(other._screen_obs, algo._screen_obs)
+    finally:
+        algo.stop()
+        other.stop()

@@ -15,11 +15,10 @@ import pickle
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
 from rllib_office.blackbox.options import BlackBoxRun
-from rllib_office.blackbox.search import DaySearch
+from rllib_office.blackbox.search import day_search
 from rllib_office.control.evaluation import Evaluator
 from rllib_office.control.tables import (
     DAY_COLUMNS,
@@ -38,16 +37,6 @@ STATE_FILE = "blackbox_state.pkl"  # the search, the tables and the offices' epi
 INCUMBENT_COST = "incumbent_cost_usd_per_day"  # the incumbent's mean bill (result key)
 
 
-def _env_state(env: gym.Env) -> dict[str, Any]:
-    """What an office carries from day to day: its RNG (a noisy office's draws) and episode."""
-    return {"np_random": env.np_random, "day": env._day, "prev_demand": env._prev_demand.copy()}
-
-
-def _set_env_state(env: gym.Env, state: dict[str, Any]) -> None:
-    env.np_random = state["np_random"]
-    env._day, env._prev_demand = state["day"], state["prev_demand"]
-
-
 class BlackBoxController:
     """Deploys `blackbox.days_per_iteration` days per `train()` call (see the module docstring)."""
 
@@ -58,7 +47,7 @@ class BlackBoxController:
         self.eval_env = OfficeEnv(**env_config)  # its private copy: evaluations, never data
         self.env.reset(seed=exp.seed)
         self.eval_env.reset(seed=exp.seed)
-        self.search = DaySearch(exp)
+        self.search = day_search(exp)  # one search, or one per observed price profile (blackbox.context)
         self.day_log = RowLog(DAY_COLUMNS)
         self.evaluator = Evaluator(exp.blackbox.eval_every_days, exp.blackbox.eval_days)
         self.iteration = 0
@@ -72,7 +61,7 @@ class BlackBoxController:
         """One iteration: deploy, bill and tell its days; evaluate when due; the result."""
         costs = []
         for _ in range(self.exp.blackbox.days_per_iteration):
-            d = self.search.next_day()
+            d = self.search.next_day(self.env.observation())
             _, reward, terminated, truncated, info = self.env.step(d.action.astype(np.float32))
             self.day_log.append(**day_row(len(self.day_log), self.iteration, info, reward))
             self.search.billed(float(info["cost_usd"]))
@@ -92,11 +81,15 @@ class BlackBoxController:
 
     def _maybe_evaluate(self, new_days: int) -> None:
         """The incumbent on the private office each time `eval_every_days` days have passed (as
-        SAC). The office goes on from its last evaluation day (its points ignore the observation)."""
+        SAC). The office goes on from its last evaluation day; each day deploys the incumbent of
+        that day's observation (one incumbent for all days unless blackbox.context)."""
         if not self.evaluator.due(len(self.day_log), new_days):
             return
-        action = self.search.best_action().astype(np.float32)
-        self.evaluator.evaluate(self.eval_env, lambda _obs: action, None, len(self.day_log), self.iteration)
+
+        def act(obs: np.ndarray) -> np.ndarray:
+            return self.search.best_action(obs).astype(np.float32)
+
+        self.evaluator.evaluate(self.eval_env, act, self.eval_env.observation(), len(self.day_log), self.iteration)
 
     # -- state -------------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:
@@ -105,8 +98,8 @@ class BlackBoxController:
             "days": self.day_log.get_state(),
             "evals": self.eval_log.get_state(),
             "iteration": self.iteration,
-            "env": _env_state(self.env),
-            "eval_env": _env_state(self.eval_env),
+            "env": self.env.day_state(),
+            "eval_env": self.eval_env.day_state(),
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
@@ -114,8 +107,8 @@ class BlackBoxController:
         self.day_log.set_state(state["days"])
         self.eval_log.set_state(state["evals"])
         self.iteration = int(state["iteration"])
-        _set_env_state(self.env, state["env"])
-        _set_env_state(self.eval_env, state["eval_env"])
+        self.env.set_day_state(state["env"])
+        self.eval_env.set_day_state(state["eval_env"])
 
     def save_checkpoint(self, checkpoint_dir: str) -> None:
         """The state (pickled), and the tables and counts as SAC's checkpoints carry them."""

@@ -27,6 +27,10 @@ class BlackBoxSchedule(ConfigModel):
     incumbent_min_days: int = Field(
         ge=1, description="days a candidate is billed (its mean cost counts) before it can become the incumbent"
     )
+    context: Literal["none", "observation"] = Field(
+        description="none: one search for every day; observation: one search per distinct observation "
+        "(a recurring price profile of a real-time-price office), each from TOU of its own tariff"
+    )
 
 
 class CmaEsOptions(ConfigModel):

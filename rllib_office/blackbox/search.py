@@ -13,6 +13,12 @@ was lucky regresses and a better point takes over. On a deterministic office (of
 `incumbent_min_days: 1` makes the incumbent the best day seen.
 The study (storage and sampler, RNG included) is part of the state, so a restored search asks
 exactly what the uninterrupted one would have.
+
+`ContextualSearch` (`blackbox.context: observation`) keeps one such search per distinct
+observation: on a real-time-price office whose days each show one of a catalogue of price
+profiles, a search per profile, each started from TOU of its own tariff and told only its own
+days' bills. It can reach the per-profile oracle where one vector for every day cannot, at the
+price of every search learning from its share of the days.
 """
 
 from __future__ import annotations
@@ -82,15 +88,17 @@ class Deploy:
 class DaySearch:
     """The optimizer and its incumbent over real days (see the module docstring)."""
 
-    def __init__(self, exp: BlackBoxRun) -> None:
+    def __init__(self, exp: BlackBoxRun, tariff: np.ndarray | None = None) -> None:
+        """`tariff`: the one TOU starts from (default: the office's; with a catalogue of day
+        tariffs, their mean: one vector for every day)."""
         optuna.logging.set_verbosity(optuna.logging.WARNING)
         b = exp.blackbox
         self.explore_every = b.explore_every_days
         self.min_days = b.incumbent_min_days
         start = None
-        if b.start_from == "tou":  # with a catalogue of day tariffs: TOU of their mean (one vector a day)
+        if b.start_from == "tou":
             scenario = load_scenario(exp.scenario, **exp.scenario_overrides)
-            a = tou_action(scenario, scenario.tariff_catalogue.mean(axis=0))
+            a = tou_action(scenario, scenario.tariff_catalogue.mean(axis=0) if tariff is None else tariff)
             start = {name: float(v) for name, v in zip(PARAMS, a, strict=True)}
         self.study = optuna.create_study(direction="minimize", sampler=make_sampler(exp, start))
         if start is not None:  # TOU is the first candidate (and CMA-ES's mean)
@@ -103,8 +111,9 @@ class DaySearch:
         self._open: tuple[Deploy, Any] | None = None
 
     # -- the day's decision ------------------------------------------------------------------
-    def next_day(self) -> Deploy:
-        """What to deploy today (call `billed` with its bill before the next day)."""
+    def next_day(self, obs: np.ndarray | None = None) -> Deploy:
+        """What to deploy today (call `billed` with its bill before the next day); one vector
+        whatever the day's observation."""
         if self._open is not None:
             raise RuntimeError("the previous day was not billed")
         explore = self.incumbent is None or (self.days + 1) % self.explore_every == 0
@@ -148,8 +157,9 @@ class DaySearch:
             self.incumbent = min(eligible, key=lambda k: (self._mean(k), k))
 
     # -- what the run reports ----------------------------------------------------------------
-    def best_action(self) -> np.ndarray | None:
-        """The incumbent's action (before there is one: the best mean bill so far)."""
+    def best_action(self, obs: np.ndarray | None = None) -> np.ndarray | None:
+        """The incumbent's action (before there is one: the best mean bill so far), whatever the
+        observation."""
         if self.incumbent is not None:
             return self.actions[self.incumbent]
         if not self.bills:
@@ -163,3 +173,66 @@ class DaySearch:
         if self._open is not None:
             raise RuntimeError("a day is open: checkpoint between days only")
         return self.__dict__.copy()
+
+
+class ContextualSearch:
+    """One `DaySearch` per distinct observation (see the module docstring). The observation must
+    tell the day's context exactly (a catalogue's price profile): a continuous one would start a
+    search every day (the experiment config refuses it)."""
+
+    def __init__(self, exp: BlackBoxRun) -> None:
+        self.exp = exp
+        self.searches: dict[bytes, DaySearch] = {}  # observation -> its search, in order of first sight
+        self._open: bytes | None = None
+
+    @staticmethod
+    def _key(obs: np.ndarray) -> bytes:
+        return np.asarray(obs, np.float32).tobytes()
+
+    def _search(self, obs: np.ndarray) -> DaySearch:
+        key = self._key(obs)
+        if key not in self.searches:
+            # Its own sampler seed (k-th context seen), and TOU of the observed tariff to start from.
+            seed = int(np.random.SeedSequence([self.exp.seed, len(self.searches)]).generate_state(1)[0] % 2**31)
+            run = self.exp.model_copy(update={"seed": seed})
+            self.searches[key] = DaySearch(run, tariff=np.asarray(obs, np.float64))
+        return self.searches[key]
+
+    def next_day(self, obs: np.ndarray) -> Deploy:
+        """Today's deployment by the search of today's observation."""
+        d = self._search(obs).next_day()
+        self._open = self._key(obs)
+        return d
+
+    def billed(self, cost_usd: float) -> None:
+        """Today's bill, to the search that chose today's points."""
+        key, self._open = self._open, None
+        self.searches[key].billed(cost_usd)
+
+    def best_action(self, obs: np.ndarray) -> np.ndarray | None:
+        """The incumbent of the observation's search; for an observation not seen yet, its TOU
+        (the search's first candidate), so the evaluation deploys what the first such day would."""
+        search = self.searches.get(self._key(obs))
+        if search is not None and search.best_action() is not None:
+            return search.best_action()
+        scenario = load_scenario(self.exp.scenario, **self.exp.scenario_overrides)
+        return tou_action(scenario, np.asarray(obs, np.float64))
+
+    def incumbent_cost(self) -> float:
+        """The mean over contexts of their incumbents' mean bills (NaN before any)."""
+        costs = [s.incumbent_cost() for s in self.searches.values() if s.incumbent is not None]
+        return float(np.mean(costs)) if costs else math.nan
+
+    @property
+    def days(self) -> int:
+        return sum(s.days for s in self.searches.values())
+
+    def __getstate__(self) -> dict[str, Any]:
+        if self._open is not None:
+            raise RuntimeError("a day is open: checkpoint between days only")
+        return self.__dict__.copy()
+
+
+def day_search(exp: BlackBoxRun) -> DaySearch | ContextualSearch:
+    """The search `blackbox.context` asks for."""
+    return ContextualSearch(exp) if exp.blackbox.context == "observation" else DaySearch(exp)

@@ -365,10 +365,7 @@ class OfficeSAC(SAC):
         copy of the target office (the env runners sit these iterations out: they cannot ask the
         ensemble). Same rows, transitions and ensemble data as env-runner days."""
         cfg = self.config
-        if self._screen_env is None:
-            self._screen_env = gym.make(cfg.env, **dict(cfg.env_config)).unwrapped
-            self._screen_obs = self._screen_env.reset(seed=cfg.seed)[0]
-        env, rule = self._screen_env, self.mixer.screen_rule
+        env, rule = self._screen_office(), self.mixer.screen_rule
         tou = tou_action(env.scenario).astype(np.float32)
         days = DayBatch(self.day_log, self.iteration)
         for _ in range(cfg.num_envs_per_env_runner * max(1, cfg.num_env_runners)):
@@ -381,6 +378,15 @@ class OfficeSAC(SAC):
             self._screen_obs = env.reset()[0] if terminated or truncated else next_obs
         self._observed(days)
         return days
+
+    def _screen_office(self) -> gym.Env:
+        """The driver's copy of the target office for screened days, made (and reset with the
+        run's seed) at the first; its day state is checkpointed with the run's."""
+        if self._screen_env is None:
+            cfg = self.config
+            self._screen_env = gym.make(cfg.env, **dict(cfg.env_config)).unwrapped
+            self._screen_obs = self._screen_env.reset(seed=cfg.seed)[0]
+        return self._screen_env
 
     def _add_planning_days(self, real_days: int) -> int:
         """The mixer's planning days for this iteration's real days (the blending input's)."""
@@ -493,6 +499,8 @@ class OfficeSAC(SAC):
             "update_credit": self._update_credit,
             "simulated_days": self._simulated_days,
             **(self.input.get_state() if self.input else {"replay": None, "mixer": None}),
+            # A noisy office's draws on the screened days, and the pending day (OfficeEnv.day_state).
+            "screen_office": self._screen_env.day_state() if self._screen_env is not None else None,
         }
         return state
 
@@ -508,6 +516,10 @@ class OfficeSAC(SAC):
         self._simulated_days = int(office["simulated_days"])
         if self.input is not None:
             self.input.set_state(office)
+        if office.get("screen_office") is not None:
+            env = self._screen_office()
+            env.set_day_state(office["screen_office"])
+            self._screen_obs = env.observation()
 
 
 def _mixer(settings: dict[str, Any]) -> PlanningMixer | EnsembleMixer:

@@ -106,6 +106,33 @@ class OfficeEnv(gym.Env):
         self._draw_profile()
         return self._get_obs(), {}
 
+    def day_state(self) -> dict[str, Any]:
+        """What the office carries from one day to the next: its generator (a noisy office's draws,
+        the next price profile's), the episode's day and yesterday's demand, and the price profile
+        already drawn for the pending day. A controller that checkpoints its own copy of the office
+        saves this, so a resumed run bills the days an uninterrupted one would."""
+        return {
+            "np_random": self.np_random.bit_generator.state,
+            "day": self._day,
+            "prev_demand": self._prev_demand.copy(),
+            "profile": self._profile,
+        }
+
+    def set_day_state(self, state: dict[str, Any]) -> None:
+        """Continue from `day_state()` (the env must have been reset once, so its generator exists).
+        A state saved before the profile was part of it (the generator itself, no profile) keeps
+        this env's profile: such checkpoints resume as they did."""
+        rng = state["np_random"]
+        self.np_random.bit_generator.state = rng.bit_generator.state if isinstance(rng, np.random.Generator) else rng
+        self._day, self._prev_demand = int(state["day"]), np.asarray(state["prev_demand"]).copy()
+        if "profile" in state:
+            self._profile = int(state["profile"])
+            self._price_obs = self._catalogue[self._profile].astype(np.float32)
+
+    def observation(self) -> np.ndarray:
+        """The pending day's observation (what the last reset or step returned)."""
+        return self._get_obs()
+
     def _day_outcome(self, points: np.ndarray) -> DayOutcome:
         """The day's outcome for points (1, 10): the simulator's (the planning env predicts it).
 

@@ -14,5 +14,7 @@ blackbox:
   start_from: tou               # TOU's points are the first candidate (and CMA-ES's mean)
   explore_every_days: 1         # 1: a new candidate every day; k > 1: the incumbent on all days but every k-th
   incumbent_min_days: 1         # days billed before a point may be the incumbent (raise on a noisy office)
+  context: none                 # observation: one search per distinct observation (officelearn-2021-rtp's
+                                # 20 price profiles), each started from TOU of its own tariff
 score:
   window_days: 100              # trailing window of the data cost and of the final cost (as SAC's)

@@ -235,6 +235,15 @@ class Experiment(ConfigModel):
                 f"blackbox.real_days ({b.real_days}) must be a multiple of "
                 f"blackbox.days_per_iteration ({b.days_per_iteration})"
             )
+        if b is not None and b.context == "observation":
+            office = load_scenario(self.scenario, **self.scenario_overrides)
+            if office.tariffs is None or office.observation != ("price",):
+                raise ValueError(
+                    f"blackbox.context 'observation' needs an office whose observation is a catalogue's price "
+                    f"profile (scenario officelearn-2021-rtp); {self.scenario!r} shows "
+                    + ("one fixed tariff" if office.tariffs is None else f"{list(office.observation)}")
+                    + ": use context 'none'"
+                )
         return self
 
     def offline_replay_dataset(self) -> Path | None:
