@@ -1,8 +1,9 @@
 # A contextual black-box controller for the real-time-price office: CMA-ES with one search per
-# observed price profile, exploring every day or committing to the profile's incumbent on 3 days of 4 (blackbox.context: observation; 20 profiles, each search started from TOU
-# of its own tariff and told only its own days' bills), 5 seeds, 10,000 real days. The one-vector
-# CMA-ES on this office: harder_offices_online (4,000 days) and practitioner_harder_offices; SAC:
-# harder_offices. The per-profile oracle is the target; the best single vector cannot reach it.
+# observed price profile (blackbox.context: observation; 20 profiles, each search started from TOU
+# of its own tariff and told only its own days' bills), exploring every day or committing to the
+# profile's incumbent on 3 days of 4; 5 seeds, 10,000 real days. The one-vector CMA-ES on this
+# office: harder_offices_online (4,000 days) and practitioner_harder_offices; SAC: harder_offices.
+# The per-profile oracle is the target; the best single vector cannot reach it.
 #   rllib-office sweep rtp_contextual --out results/sweeps/rtp_contextual
 #   rllib-office report results/sweeps/rtp_contextual
 name: rtp_contextual
