@@ -49,7 +49,7 @@ def test_the_learning_benchmark_table_is_the_kept_runs_first_2000_days():
     script = runpy.run_path(str(ROOT / "scripts" / "learning_table.py"))
     kept = [ROOT / "docs" / "results" / name for name in ("paper_figure", "two_stage")]
     trials, skipped = script["load_trials"](kept, 2000)
-    assert skipped == 3 and len(trials) == 4 * 5 + 3  # two_stage's Online SAC repeats paper_figure's
+    assert skipped == 5 and len(trials) == 4 * 5 + 5  # two_stage's Online SAC repeats paper_figure's
     assert all(len(t.days) == 2000 for t in trials)
     _, groups = script["tables"](trials, 2000)
     rows = script["markdown"](groups, index=True)[2:]

@@ -29,13 +29,13 @@ def _part(tmp_path: Path, name: str, seeds: set[int]) -> Path:
 
 
 def test_a_sweep_added_to_its_first_part_gives_the_whole_sweeps_report(tmp_path):
-    first, later = _part(tmp_path, "first", {0, 1}), _part(tmp_path, "later", {2})
+    first, later = _part(tmp_path, "first", {0, 1, 2}), _part(tmp_path, "later", {3, 4})
     dest = tmp_path / "kept"
-    assert len(export_tables(first, dest)) == 4
-    assert len(add_tables(later, dest)) == 2
+    assert len(export_tables(first, dest)) == 6
+    assert len(add_tables(later, dest)) == 4
     whole = (KEPT / "report" / "results.md").read_text()
     assert (build_report(dest) / "results.md").read_text() == whole
-    assert len(json.loads((dest / "trials.json").read_text())) == 6
+    assert len(json.loads((dest / "trials.json").read_text())) == 10
     assert [s["resolved"]["sweep"]["name"] for s in json.loads((dest / ADDED_FILE).read_text())] == ["two_stage"]
 
 
