@@ -184,6 +184,7 @@ class ContextualSearch:
         self.exp = exp
         self.searches: dict[bytes, DaySearch] = {}  # observation -> its search, in order of first sight
         self._open: bytes | None = None
+        self._office: Any = None  # the scenario, loaded once for TOU of unseen profiles (not checkpointed)
 
     @staticmethod
     def _key(obs: np.ndarray) -> bytes:
@@ -215,8 +216,9 @@ class ContextualSearch:
         search = self.searches.get(self._key(obs))
         if search is not None and search.best_action() is not None:
             return search.best_action()
-        scenario = load_scenario(self.exp.scenario, **self.exp.scenario_overrides)
-        return tou_action(scenario, np.asarray(obs, np.float64))
+        if self._office is None:  # every evaluation day may ask: read the scenario file once
+            self._office = load_scenario(self.exp.scenario, **self.exp.scenario_overrides)
+        return tou_action(self._office, np.asarray(obs, np.float64))
 
     def incumbent_cost(self) -> float:
         """The mean over contexts of their incumbents' mean bills (NaN before any)."""
@@ -230,7 +232,7 @@ class ContextualSearch:
     def __getstate__(self) -> dict[str, Any]:
         if self._open is not None:
             raise RuntimeError("a day is open: checkpoint between days only")
-        return self.__dict__.copy()
+        return {**self.__dict__, "_office": None}
 
 
 def day_search(exp: BlackBoxRun) -> DaySearch | ContextualSearch:

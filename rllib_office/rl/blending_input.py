@@ -30,7 +30,7 @@ class BlendingInput:
     ) -> None:
         self.replay = replay
         self.mixer = mixer  # PlanningMixer, EnsembleMixer or None (plain SAC)
-        self.offline = offline if offline_fraction > 0 else None
+        self.offline = offline  # None: real (and planning) rows only
         self.offline_fraction = float(offline_fraction)
 
     def add_real(self, days: DayBatch) -> None:

@@ -29,7 +29,17 @@ def _sweep_name(folder: Path) -> str:
     return json.loads((folder / SWEEP_FILES[0]).read_text())["resolved"]["sweep"]["name"]
 
 
-def _group_seeds(folder: Path, trials: list[Path]) -> set[tuple[str, int]]:
+def _finished_trials(sweep_dir: Path) -> list[Path]:
+    """The finished trial folders of a sweep folder (one line if it is none, or has none yet)."""
+    if not (sweep_dir / SWEEP_FILES[0]).exists():
+        raise ConfigError(f"export: {str(sweep_dir)!r} is not a sweep folder (no {SWEEP_FILES[0]})")
+    trials = sorted(p.parent for p in sweep_dir.glob(f"*/{TRIAL_FILES[0]}"))
+    if not trials:
+        raise ConfigError(f"export: {str(sweep_dir)!r} has no finished trial yet")
+    return trials
+
+
+def _group_seeds(trials: list[Path]) -> set[tuple[str, int]]:
     """(controller label, seed) of each trial folder: what must not be kept twice."""
     out = set()
     for t in trials:
@@ -43,18 +53,15 @@ def add_tables(sweep_dir: Path, dest: Path) -> list[Path]:
     sweep_dir = sweep_dir.resolve()
     if not (dest / SWEEP_FILES[0]).exists():
         raise ConfigError(f"export --add: {str(dest)!r} keeps no sweep yet; export the first one without --add")
-    if not (sweep_dir / SWEEP_FILES[0]).exists():
-        raise ConfigError(f"export: {str(sweep_dir)!r} is not a sweep folder (no {SWEEP_FILES[0]})")
-    if _sweep_name(sweep_dir) != _sweep_name(dest):
+    new = _finished_trials(sweep_dir)
+    name, kept_name = _sweep_name(sweep_dir), _sweep_name(dest)
+    if name != kept_name:
         raise ConfigError(
-            f"export --add: {str(sweep_dir)!r} is sweep {_sweep_name(sweep_dir)!r}, {str(dest)!r} keeps "
-            f"{_sweep_name(dest)!r}: only trials of the same sweep are kept together"
+            f"export --add: {str(sweep_dir)!r} is sweep {name!r}, {str(dest)!r} keeps "
+            f"{kept_name!r}: only trials of the same sweep are kept together"
         )
-    new = sorted(p.parent for p in sweep_dir.glob(f"*/{TRIAL_FILES[0]}"))
-    if not new:
-        raise ConfigError(f"export: {str(sweep_dir)!r} has no finished trial yet")
     kept = sorted(p.parent for p in dest.glob(f"*/{TRIAL_FILES[0]}"))
-    twice = sorted(_group_seeds(sweep_dir, new) & _group_seeds(dest, kept))
+    twice = sorted(_group_seeds(new) & _group_seeds(kept))
     if twice:
         label, seed = twice[0]
         raise ConfigError(f"export --add: {str(dest)!r} already keeps {label!r} seed {seed} ({len(twice)} such)")
@@ -78,11 +85,7 @@ def _copy_trial(trial: Path, dest: Path) -> Path:
 def export_tables(sweep_dir: Path, dest: Path) -> list[Path]:
     """Copy the report's inputs from `sweep_dir` into `dest`; returns the trial folders written."""
     sweep_dir = sweep_dir.resolve()
-    if not (sweep_dir / SWEEP_FILES[0]).exists():
-        raise ConfigError(f"export: {str(sweep_dir)!r} is not a sweep folder (no {SWEEP_FILES[0]})")
-    trials = sorted(p.parent for p in sweep_dir.glob(f"*/{TRIAL_FILES[0]}"))
-    if not trials:
-        raise ConfigError(f"export: {str(sweep_dir)!r} has no finished trial yet")
+    trials = _finished_trials(sweep_dir)
     dest.mkdir(parents=True, exist_ok=True)
     for name in SWEEP_FILES:
         if (sweep_dir / name).exists():
