@@ -258,6 +258,21 @@ def test_bad_config_fails_in_one_line_before_ray(overrides, field):
     assert field in str(exc.value) and "\n" not in str(exc.value)
 
 
+def test_an_experiment_reads_its_office_once_and_a_copy_naming_another_reads_that(monkeypatch):
+    """The scenario is resolved at the edge: validating, checking and using an experiment read
+    its scenario file once (the summary and the black-box searches use the same Scenario)."""
+    from rllib_office.sim import scenario as sc
+
+    reads = []
+    real = sc.load_scenario
+    monkeypatch.setattr(sc, "load_scenario", lambda *a, **k: reads.append(a) or real(*a, **k))
+    exp = load_experiment("reverse_dagger_sac_smoke")  # its checks ask for the office's tariffs
+    assert exp.office is exp.office and exp.office.name == "officelearn-2021" and len(reads) == 1
+    assert exp.model_copy(update={"seed": 3}).office is exp.office and len(reads) == 1
+    noisy = exp.model_copy(update={"scenario": "officelearn-2021-noisy"})
+    assert noisy.office.name == "officelearn-2021-noisy" and len(reads) == 2
+
+
 def test_bad_config_on_the_command_line_exits_2_without_starting_ray(tmp_path):
     t = time.time()
     out = subprocess.run(

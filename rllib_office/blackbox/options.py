@@ -3,11 +3,12 @@ handed down as one `BlackBoxRun`: this package never reads the experiment schema
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Literal
 
 from pydantic import Field
 
 from rllib_office.config_files import ConfigModel
+from rllib_office.sim.scenario import OfficeChoice
 
 BlackBoxKind = Literal["cmaes", "tpe", "gp", "random_search"]
 
@@ -55,13 +56,11 @@ class GPOptions(ConfigModel):
     deterministic_objective: bool = Field(description="true: the GP fits no noise term (a deterministic office)")
 
 
-class BlackBoxRun(ConfigModel):
+class BlackBoxRun(OfficeChoice):
     """What a black-box run needs: its sampler, seed, office and schedule."""
 
     kind: BlackBoxKind
     seed: int = Field(ge=0)
-    scenario: str
-    scenario_overrides: dict[str, Any] = Field(default_factory=dict)
     blackbox: BlackBoxSchedule
     cmaes: CmaEsOptions | None = None
     tpe: TPEOptions | None = None

@@ -34,7 +34,7 @@ from optuna.distributions import FloatDistribution
 
 from rllib_office.blackbox.options import BlackBoxRun
 from rllib_office.sim.baselines import tou_action
-from rllib_office.sim.scenario import HOURS, load_scenario
+from rllib_office.sim.scenario import HOURS
 
 # One parameter per hour: the env's action a in [-1, 1] (points = points_max / 2 (a + 1)).
 PARAMS = tuple(f"a{h:02d}" for h in range(HOURS))
@@ -97,7 +97,7 @@ class DaySearch:
         self.min_days = b.incumbent_min_days
         start = None
         if b.start_from == "tou":
-            scenario = load_scenario(exp.scenario, **exp.scenario_overrides)
+            scenario = exp.office
             a = tou_action(scenario, scenario.tariff_catalogue.mean(axis=0) if tariff is None else tariff)
             start = {name: float(v) for name, v in zip(PARAMS, a, strict=True)}
         self.study = optuna.create_study(direction="minimize", sampler=make_sampler(exp, start))
@@ -184,7 +184,6 @@ class ContextualSearch:
         self.exp = exp
         self.searches: dict[bytes, DaySearch] = {}  # observation -> its search, in order of first sight
         self._open: bytes | None = None
-        self._office: Any = None  # the scenario, loaded once for TOU of unseen profiles (not checkpointed)
 
     @staticmethod
     def _key(obs: np.ndarray) -> bytes:
@@ -216,9 +215,7 @@ class ContextualSearch:
         search = self.searches.get(self._key(obs))
         if search is not None and search.best_action() is not None:
             return search.best_action()
-        if self._office is None:  # every evaluation day may ask: read the scenario file once
-            self._office = load_scenario(self.exp.scenario, **self.exp.scenario_overrides)
-        return tou_action(self._office, np.asarray(obs, np.float64))
+        return tou_action(self.exp.office, np.asarray(obs, np.float64))
 
     def incumbent_cost(self) -> float:
         """The mean over contexts of their incumbents' mean bills (NaN before any)."""
@@ -232,7 +229,7 @@ class ContextualSearch:
     def __getstate__(self) -> dict[str, Any]:
         if self._open is not None:
             raise RuntimeError("a day is open: checkpoint between days only")
-        return {**self.__dict__, "_office": None}
+        return self.__dict__
 
 
 def day_search(exp: BlackBoxRun) -> DaySearch | ContextualSearch:

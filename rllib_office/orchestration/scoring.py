@@ -19,7 +19,7 @@ import pandas as pd
 from rllib_office.orchestration.config.experiment import PLANNING_DATA, Experiment
 from rllib_office.sim.baselines import all_baselines
 from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
-from rllib_office.sim.scenario import Scenario, load_scenario
+from rllib_office.sim.scenario import Scenario
 
 
 def trailing_mean(cost: np.ndarray, window: int) -> np.ndarray:
@@ -66,7 +66,7 @@ def data_days_account(exp: Experiment, scenario: Scenario, tou_usd_per_day: floa
 
 def run_summary(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_time_s: float) -> dict[str, Any]:
     """The summary.json of a finished run."""
-    scenario = load_scenario(exp.scenario, **exp.scenario_overrides)
+    scenario = exp.office
     base = all_baselines(scenario)
     tou, oracle = base["tou"].usd_per_day, base["oracle"].usd_per_day
     w = exp.score.window_days

@@ -55,12 +55,12 @@ from rllib_office.rl.blending_input import BlendingInput
 from rllib_office.rl.day_batch import DayBatch
 from rllib_office.rl.ensemble_mixing import ENSEMBLE_DATA, EnsembleMixer
 from rllib_office.rl.learner import LOG_ALPHA, OfficeSACTorchLearner
-from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer, explore_actions
+from rllib_office.rl.mixing import DATA_SOURCES, PlanningMixer
 from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.offline_input import transition_buffer
 from rllib_office.rl.registration import register as register_envs
 from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
-from rllib_office.sim.baselines import tou_action
+from rllib_office.rl.screened_days import ScreenedDays
 
 # Result keys of DAgger's blending (beside rllib_office.control.tables's, which every controller reports).
 PLANNING_RATIO = "planning_ratio"  # M_i of the last blending iteration
@@ -218,8 +218,8 @@ class OfficeSAC(SAC):
         self._update_credit = 0.0
         self._simulated_days = 0
         self._eval_env: gym.Env | None = None
-        self._screen_env: gym.Env | None = None  # the driver's copy of the office for screened days
-        self._screen_obs: np.ndarray | None = None
+        # Reverse DAgger's screened days, deployed by the driver on its own copy of the office.
+        self.screened = ScreenedDays(self.config.env, self.config.env_config, self.config.seed)
         self.mixer = _mixer(self.config.planning) if self.config.planning else None
         # Online, every minibatch comes through the blending input (real, planning, offline rows).
         self.input: BlendingInput | None = None
@@ -360,33 +360,15 @@ class OfficeSAC(SAC):
         return isinstance(self.mixer, EnsembleMixer) and self.mixer.screens and exploring
 
     def _deploy_screened(self) -> DayBatch:
-        """This iteration's real days, each chosen by the model's screen (EnsembleMixer.screen) among
-        `screen_candidates` draws of the exploration policy, and deployed by the driver on its own
-        copy of the target office (the env runners sit these iterations out: they cannot ask the
-        ensemble). Same rows, transitions and ensemble data as env-runner days."""
+        """This iteration's real days through the model's screen (rllib_office.rl.screened_days);
+        the env runners sit these iterations out."""
         cfg = self.config
-        env, rule = self._screen_office(), self.mixer.screen_rule
-        tou = tou_action(env.scenario).astype(np.float32)
-        days = DayBatch(self.day_log, self.iteration)
-        for _ in range(cfg.num_envs_per_env_runner * max(1, cfg.num_env_runners)):
-            obs = self._screen_obs
-            candidates = explore_actions(self.module, np.repeat(obs[None], rule.candidates, axis=0), env.action_space)
-            deterministic = np.clip(self.deterministic_actions(obs)[0], -1.0, 1.0).astype(np.float32)
-            action = self.mixer.screen(self._real_days(), candidates, deterministic, tou)
-            next_obs, reward, terminated, truncated, info = env.step(action)
-            days.add(obs, action, reward, next_obs, terminated, info)
-            self._screen_obs = env.reset()[0] if terminated or truncated else next_obs
+        n_days = cfg.num_envs_per_env_runner * max(1, cfg.num_env_runners)
+        days = self.screened.deploy(
+            n_days, self.module, self.deterministic_actions, self.mixer, self.day_log, self.iteration
+        )
         self._observed(days)
         return days
-
-    def _screen_office(self) -> gym.Env:
-        """The driver's copy of the target office for screened days, made (and reset with the
-        run's seed) at the first; its day state is checkpointed with the run's."""
-        if self._screen_env is None:
-            cfg = self.config
-            self._screen_env = gym.make(cfg.env, **dict(cfg.env_config)).unwrapped
-            self._screen_obs = self._screen_env.reset(seed=cfg.seed)[0]
-        return self._screen_env
 
     def _add_planning_days(self, real_days: int) -> int:
         """The mixer's planning days for this iteration's real days (the blending input's)."""
@@ -500,7 +482,7 @@ class OfficeSAC(SAC):
             "simulated_days": self._simulated_days,
             **(self.input.get_state() if self.input else {"replay": None, "mixer": None}),
             # A noisy office's draws on the screened days, and the pending day (OfficeEnv.day_state).
-            "screen_office": self._screen_env.day_state() if self._screen_env is not None else None,
+            "screen_office": self.screened.get_state(),
         }
         return state
 
@@ -516,10 +498,7 @@ class OfficeSAC(SAC):
         self._simulated_days = int(office["simulated_days"])
         if self.input is not None:
             self.input.set_state(office)
-        if office.get("screen_office") is not None:
-            env = self._screen_office()
-            env.set_day_state(office["screen_office"])
-            self._screen_obs = env.observation()
+        self.screened.set_state(office.get("screen_office"))
 
 
 def _mixer(settings: dict[str, Any]) -> PlanningMixer | EnsembleMixer:

@@ -341,3 +341,26 @@ def load_scenario(scenario: str | Path | Scenario = "paper", **overrides: Any) -
         source = f"scenario {data.get('name', path.stem)!r}"
     _apply_overrides(data, overrides, source)
     return validated(Scenario, data, source)
+
+
+class OfficeChoice(ConfigModel):
+    """The office a run config names (a scenario and its field overrides), loaded once.
+
+    Every config that runs on an office (an experiment, a black-box run) names it so; `office`
+    is the validated Scenario, read from its file at the first use and kept, so the checks at the
+    edge, the controllers and the run's summary all use the one it was validated as.
+    """
+
+    scenario: str
+    scenario_overrides: dict[str, Any] = Field(default_factory=dict)
+
+    @cached_property
+    def office(self) -> Scenario:
+        return load_scenario(self.scenario, **self.scenario_overrides)
+
+    def model_copy(self, *, update: dict[str, Any] | None = None, deep: bool = False) -> OfficeChoice:
+        """A copy; one that names another office loads that one (the kept office is dropped)."""
+        copy = super().model_copy(update=update, deep=deep)
+        if update and {"scenario", "scenario_overrides"} & set(update):
+            copy.__dict__.pop("office", None)
+        return copy

@@ -16,7 +16,7 @@ from rllib_office.blackbox.options import BlackBoxRun, BlackBoxSchedule, CmaEsOp
 from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.paths import EXPERIMENT_DIR
-from rllib_office.sim.scenario import load_scenario
+from rllib_office.sim.scenario import OfficeChoice
 
 if TYPE_CHECKING:
     from rllib_office.planning.config import PlanningModelConfig
@@ -186,14 +186,12 @@ class ScoreParams(ConfigModel):
     window_days: int = Field(ge=1, description="trailing window of the data cost and final cost")
 
 
-class Experiment(ConfigModel):
+class Experiment(OfficeChoice):
     """One training run (a Tune experiment of one trial)."""
 
     name: str
     kind: Kind
     description: str = ""
-    scenario: str
-    scenario_overrides: dict[str, Any] = Field(default_factory=dict)
     seed: int = Field(ge=0, description="RLlib's and numpy's seeds take no negative value")
     num_env_runners: int = Field(ge=0)
     sac: SACParams | None = None  # every SAC kind needs it; the black-box kinds take none
@@ -236,7 +234,7 @@ class Experiment(ConfigModel):
                 f"blackbox.days_per_iteration ({b.days_per_iteration})"
             )
         if b is not None and b.context == "observation":
-            office = load_scenario(self.scenario, **self.scenario_overrides)
+            office = self.office
             if office.tariffs is None or office.observation != ("price",):
                 raise ValueError(
                     f"blackbox.context 'observation' needs an office whose observation is a catalogue's price "
@@ -317,9 +315,7 @@ class Experiment(ConfigModel):
 
     def _check_planning(self) -> None:
         """The planning model's config loads, and its data days fit the run's schedule."""
-        if (self.planning is not None or self.ensemble is not None) and load_scenario(
-            self.scenario, **self.scenario_overrides
-        ).tariffs is not None:
+        if (self.planning is not None or self.ensemble is not None) and self.office.tariffs is not None:
             part = "planning" if self.planning is not None else "ensemble"
             raise ConfigError(
                 f"experiment {self.name!r}: {part}: the planning model bills one fixed tariff, and scenario "
@@ -385,7 +381,7 @@ def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -
         data = deep_merge(data, overrides)
     source = f"experiment {data.get('name', Path(path).stem)!r}"
     exp = validated(Experiment, data, source)
-    load_scenario(exp.scenario, **exp.scenario_overrides)  # the scenario must load too
+    _ = exp.office  # the scenario must load too (and is kept: the run uses this one)
     exp._check_planning()
     exp.check_paths()
     return exp
