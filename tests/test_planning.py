@@ -113,6 +113,25 @@ def test_planning_env_has_the_target_spaces_and_rewards_predicted_energy(model, 
     assert reward != real  # the model's belief, not the simulator's day
 
 
+def test_planning_env_on_real_time_prices_bills_each_days_drawn_tariff(model):
+    """A real-time-price office's planning days: the observation is the day's drawn profile and
+    the predicted demand is billed at it (not at one fixed tariff)."""
+    env = PlanningEnv(model, scenario="officelearn-2021-rtp")
+    catalogue = env.scenario.tariff_catalogue
+    obs, _ = env.reset(seed=0)
+    action = np.linspace(-1, 1, 10, dtype=np.float32)
+    seen = set()
+    for _ in range(6):
+        np.testing.assert_allclose(obs, env.day_tariff().astype(np.float32))  # the day's price is what is shown
+        next_obs, reward, terminated, _, info = env.step(action)
+        points = env.office.points_from_action(action[None])
+        want = env.office.outcome(points, model.predict(points), catalogue[info["profile"]])
+        assert info["cost_usd"] == pytest.approx(want.cost_usd[0]) and reward == pytest.approx(want.reward[0])
+        seen.add(info["profile"])
+        obs = env.reset()[0] if terminated else next_obs
+    assert len(seen) > 1
+
+
 def test_planning_env_is_in_tunes_registry(model, tmp_path):
     from ray.tune.registry import ENV_CREATOR, _global_registry
 

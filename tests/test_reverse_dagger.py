@@ -223,8 +223,10 @@ def _check_screening(exp: Experiment, run: Path) -> list[dict]:
     records = json.loads((run / "planning_ensemble" / "screening.json").read_text())
     assert [r["day"] for r in records] == list(range(exp.ensemble.first_fit_days, exp.online.real_days))
     days = pd.read_parquet(run / "days.parquet")
-    tou = tou_points(load_scenario(exp.scenario))
+    scenario = load_scenario(exp.scenario)
     for r in records:
+        # TOU of the day's tariff (a real-time-price office's drawn profile; None: the fixed one).
+        tou = tou_points(scenario, None if r["tariff"] is None else np.asarray(r["tariff"]))
         np.testing.assert_array_equal(days["points"][r["day"]], r["points"])  # what was deployed
         bounds = np.asarray(r["bounds_usd"])  # each candidate's, then the deterministic action's
         assert r["failed"] == int((bounds[:-1] > 0).sum())
@@ -251,6 +253,47 @@ def test_screened_exploration_deploys_only_candidates_that_pass(ray_session, tmp
     records = _check_screening(exp, tmp_path / "run")
     assert sum(r["failed"] for r in records) > 0, "nothing was screened out: the test saw no failing candidate"
     _check_schedule_and_ensemble(exp, tmp_path / "run")
+
+
+def test_screened_reverse_dagger_runs_on_real_time_prices_billing_each_days_tariff(ray_session, tmp_path):
+    """On the rtp office every predicted bill is at the day's drawn tariff: the screen compares
+    candidates with TOU of that day's tariff, and planning days are earned and trained on."""
+    from rllib_office.orchestration.training.train import run_experiment
+
+    over = {"scenario": "officelearn-2021-rtp", "online": {"real_days": 100}, "ensemble": {"screen_candidates": 4}}
+    exp = load_experiment(SMOKE, over)
+    run_experiment(exp, tmp_path / "run", progress=False)
+    records = _check_screening(exp, tmp_path / "run")
+    catalogue = load_scenario(exp.scenario).tariff_catalogue
+    tariffs = np.asarray([r["tariff"] for r in records])
+    assert all(any(np.array_equal(t, g) for g in catalogue) for t in tariffs)  # each a catalogue profile
+    assert len(np.unique(tariffs, axis=0)) > 1  # the days' tariffs differ: not one fixed tariff
+    assert _results(tmp_path / "run")[-1]["planning_days"] > 0
+
+
+def test_the_tracked_error_bills_each_day_at_its_own_tariff():
+    """On real-time prices a day's predicted and real bills are at that day's tariff."""
+    fast = {"max_epochs": 40, "patience_epochs": 10}
+    exp = load_experiment(SMOKE, {"scenario": "officelearn-2021-rtp", "ensemble": {"model_overrides": fast}})
+    online = OnlineEnsemble(exp.ensemble_config())
+    cfg, catalogue = online.config, online.office.scenario.tariff_catalogue
+    rng = np.random.default_rng(3)
+    points, demand = random_days(online.office, cfg.first_fit_days + cfg.refit_every_days, rng)
+    profiles = rng.integers(len(catalogue), size=len(points))
+    first = slice(0, cfg.first_fit_days)
+    online.add(points[first], demand[first], profiles[first])
+    before = PlanningEnsemble.from_state(online.ensemble.get_state())
+    new = slice(cfg.first_fit_days, len(points))
+    (record,) = online.add(points[new], demand[new], profiles[new])
+    p, d, g = points[new], demand[new], catalogue[profiles[new]]
+    honest = prediction_errors(before.predict(p), online.office, p, d, g)
+    assert record.usd_per_day_mae == pytest.approx(honest["usd_per_day_mae"], rel=1e-12)
+    one = prediction_errors(before.predict(p), online.office, p, d, np.broadcast_to(catalogue[0], g.shape))
+    assert record.usd_per_day_mae != pytest.approx(one["usd_per_day_mae"], rel=1e-6)
+    state = online.get_state()
+    again = OnlineEnsemble(cfg)
+    again.set_state(state)
+    np.testing.assert_array_equal(again.profiles, profiles)
 
 
 def test_resume_after_kill_continues_the_ensemble_and_the_schedule(tmp_path):

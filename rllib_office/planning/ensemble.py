@@ -71,9 +71,10 @@ class PlanningEnsemble:
         """The members' mean demand (N, 10) in Wh."""
         return self.predict_all(points).mean(axis=0)
 
-    def cost_spread(self, office: Office, points: np.ndarray) -> np.ndarray:
-        """The members' disagreement on each day's bill: the sd over members of its $ (N,)."""
-        costs = np.stack([office.outcome(points, d).cost_usd for d in self.predict_all(points)])
+    def cost_spread(self, office: Office, points: np.ndarray, tariff: np.ndarray | None = None) -> np.ndarray:
+        """The members' disagreement on each day's bill: the sd over members of its $ (N,);
+        `tariff`: each day's (N, 10), in an office whose tariff changes by day."""
+        costs = np.stack([office.outcome(points, d, tariff).cost_usd for d in self.predict_all(points)])
         return costs.std(axis=0)
 
     def get_state(self) -> list[dict[str, Any]]:
@@ -107,6 +108,7 @@ class OnlineEnsemble:
         self.office = office_of(config.member)
         self.points = np.zeros((0, HOURS))
         self.demand = np.zeros((0, HOURS))
+        self.profiles = np.zeros(0, np.int64)  # each day's tariff in the catalogue (0 for a fixed tariff)
         self.ensemble: PlanningEnsemble | None = None
         self.fits = 0
         self.fitted_days = 0  # days the current ensemble was fit on (the first fitted_days of the data)
@@ -124,11 +126,15 @@ class OnlineEnsemble:
             return n >= self.config.first_fit_days
         return n - self.fitted_days >= self.config.refit_every_days
 
-    def add(self, points: np.ndarray, demand_wh: np.ndarray) -> list[ErrorRecord]:
-        """Real days (points, mean demand); when a fit is due, the newest days are scored by the
+    def add(self, points: np.ndarray, demand_wh: np.ndarray, profiles: np.ndarray | None = None) -> list[ErrorRecord]:
+        """Real days (points, mean demand, the index of each day's tariff in the office's catalogue:
+        what its bill is scored with); when a fit is due, the newest days are scored by the
         ensemble as it stands, then every member is refit on all days. Returns the new records."""
-        self.points = np.concatenate([self.points, np.asarray(points, np.float64).reshape(-1, HOURS)])
+        points = np.asarray(points, np.float64).reshape(-1, HOURS)
+        profiles = np.zeros(len(points), np.int64) if profiles is None else np.asarray(profiles, np.int64)
+        self.points = np.concatenate([self.points, points])
         self.demand = np.concatenate([self.demand, np.asarray(demand_wh, np.float64).reshape(-1, HOURS)])
+        self.profiles = np.concatenate([self.profiles, profiles.reshape(-1)])
         if not self.due():
             return []
         new: list[ErrorRecord] = []
@@ -143,9 +149,10 @@ class OnlineEnsemble:
         if self.ensemble is None or start < self.fitted_days:
             raise ValueError(f"days from {start} were fit on (the ensemble saw the first {self.fitted_days})")
         p, d = self.points[start:stop], self.demand[start:stop]
-        model = prediction_errors(self.ensemble.predict(p), self.office, p, d)
+        g = self.tariffs(self.profiles[start:stop])
+        model = prediction_errors(self.ensemble.predict(p), self.office, p, d, g)
         mean = self.demand[: self.fitted_days].mean(axis=0)
-        constant = prediction_errors(np.broadcast_to(mean, d.shape), self.office, p, d)
+        constant = prediction_errors(np.broadcast_to(mean, d.shape), self.office, p, d, g)
         return ErrorRecord(
             fit=self.fits + 1,
             day_from=start,
@@ -156,6 +163,13 @@ class OnlineEnsemble:
             usd_per_day_mae=model["usd_per_day_mae"],
             constant_usd_per_day_mae=constant["usd_per_day_mae"],
         )
+
+    def tariffs(self, profiles: np.ndarray) -> np.ndarray | None:
+        """The days' tariffs (N, 10) from their catalogue indices; None in an office of one fixed
+        tariff (its Office bills that one)."""
+        if self.office.scenario.tariffs is None:
+            return None
+        return self.office.scenario.tariff_catalogue[np.asarray(profiles, np.int64)]
 
     def refit(self) -> None:
         """Every member on its bootstrap resample of all the days so far."""
@@ -174,6 +188,7 @@ class OnlineEnsemble:
         return {
             "points": self.points.copy(),
             "demand": self.demand.copy(),
+            "profiles": self.profiles.copy(),
             "fits": self.fits,
             "fitted_days": self.fitted_days,
             "errors": [e.model_dump() for e in self.errors],
@@ -182,6 +197,8 @@ class OnlineEnsemble:
 
     def set_state(self, state: dict[str, Any]) -> None:
         self.points, self.demand = np.asarray(state["points"]), np.asarray(state["demand"])
+        # A state saved before profiles were kept is of a fixed-tariff office: all profile 0.
+        self.profiles = np.asarray(state.get("profiles", np.zeros(len(self.points))), np.int64)
         self.fits, self.fitted_days = int(state["fits"]), int(state["fitted_days"])
         self.errors = [ErrorRecord.model_validate(e) for e in state["errors"]]
         self.ensemble = None if state["ensemble"] is None else PlanningEnsemble.from_state(state["ensemble"])

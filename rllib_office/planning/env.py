@@ -49,7 +49,8 @@ class PlanningEnv(OfficeEnv):
         super().__init__(scenario, **overrides)
 
     def _day_outcome(self, points: np.ndarray) -> DayOutcome:
-        out = self.office.outcome(points, self.model.predict(points))
+        # The day's tariff as the office would bill it (a real-time-price office's drawn profile).
+        out = self.office.outcome(points, self.model.predict(points), self.day_tariff())
         # Each hour is clipped to the training days' range, but an hour may be negative there
         # (curtail_shift_2021's fixed fraction is -0.1, as published), so a day's bill is not
         # bounded below by construction. Never seen (the lowest of 40k extreme days: $68.7);

@@ -33,7 +33,7 @@ def office_of(config: PlanningModelConfig) -> Office:
 def random_days(office: Office, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """n days of uniformly random actions: their points (n, 10) and mean demand (n, 10) in Wh."""
     points = office.points_from_action(rng.uniform(-1.0, 1.0, size=(n, HOURS)))
-    return points, office.evaluate(points).demand_wh
+    return points, office.mean_demand(points)  # demand needs no tariff (a real-time-price office has none fixed)
 
 
 def data_days(config: PlanningModelConfig, office: Office) -> tuple[np.ndarray, np.ndarray]:
@@ -41,10 +41,13 @@ def data_days(config: PlanningModelConfig, office: Office) -> tuple[np.ndarray, 
     return random_days(office, config.data_days, np.random.default_rng([config.seed, _DATA_STREAM]))
 
 
-def prediction_errors(predict_wh: np.ndarray, office: Office, points: np.ndarray, demand: np.ndarray) -> dict:
-    """Mean absolute error per hour (Wh), RMSE (Wh) and mean absolute error of the day's $."""
+def prediction_errors(
+    predict_wh: np.ndarray, office: Office, points: np.ndarray, demand: np.ndarray, tariff: np.ndarray | None = None
+) -> dict:
+    """Mean absolute error per hour (Wh), RMSE (Wh) and mean absolute error of the day's $;
+    `tariff`: each day's (N, 10), in an office whose tariff changes by day."""
     err = predict_wh - demand
-    usd = office.outcome(points, predict_wh).cost_usd - office.outcome(points, demand).cost_usd
+    usd = office.outcome(points, predict_wh, tariff).cost_usd - office.outcome(points, demand, tariff).cost_usd
     return {
         "mae_wh": float(np.abs(err).mean()),
         "rmse_wh": float(np.sqrt((err**2).mean())),

@@ -30,6 +30,7 @@ class DayBatch:
         self.costs: list[float] = []
         self._points: list[np.ndarray] = []
         self._demand: list[np.ndarray] = []
+        self._profiles: list[int] = []
 
     def __len__(self) -> int:
         return len(self.costs)
@@ -45,6 +46,7 @@ class DayBatch:
         self.costs.append(float(info["cost_usd"]))
         self._points.append(info["points"])
         self._demand.append(info["demand_wh"])
+        self._profiles.append(int(info["profile"]))
 
     def add_episodes(self, episodes: list[Any]) -> None:
         """The env runners' episode chunks, one day per env step."""
@@ -65,6 +67,7 @@ class DayBatch:
             Columns.TERMINATEDS: np.asarray(self._terminateds, np.bool_),
         }
 
-    def model_data(self) -> tuple[np.ndarray, np.ndarray]:
-        """The days' points and per-person demand (what the planning model is fit on)."""
-        return np.stack(self._points), np.stack(self._demand)
+    def model_data(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The days' points and per-person demand (what the planning model is fit on), and each
+        day's tariff as its index in the office's catalogue (what a predicted bill is billed at)."""
+        return np.stack(self._points), np.stack(self._demand), np.asarray(self._profiles, np.int64)

@@ -47,7 +47,8 @@ class EnsembleMixer:
         self.max_disagreement = None if spread is None else float(spread)
         self.planning_days = 0
         self.filtered_days = 0  # planning days dropped for the members' disagreement
-        self._rollouts = PlanningRollouts()
+        self._seed = int(settings.get("seed", 0))
+        self._rollouts = PlanningRollouts(self._seed)
         c = settings.get("screen_candidates")
         self.screen_rule = None if c is None else ScreenRule(int(c), float(settings["screen_kappa"]))
         self.screened: list[dict[str, Any]] = []  # one record per screened real day
@@ -58,13 +59,21 @@ class EnsembleMixer:
         """Whether real days of exploring iterations are screened now (a rule and an ensemble)."""
         return self.screen_rule is not None and self.model is not None
 
-    def screen(self, day: int, candidates: np.ndarray, deterministic: np.ndarray, tou: np.ndarray) -> np.ndarray:
+    def screen(
+        self,
+        day: int,
+        candidates: np.ndarray,
+        deterministic: np.ndarray,
+        tou: np.ndarray,
+        tariff: np.ndarray | None = None,
+    ) -> np.ndarray:
         """The action to deploy on real day `day`, of the candidate actions (C, 10), the
-        deterministic policy's and TOU's (planning.screen's rule); the day's record is kept."""
+        deterministic policy's and TOU's (planning.screen's rule), each billed at the day's
+        `tariff` (None: the office's one); the day's record is kept."""
         rule, office = self.screen_rule, self.online.office
         actions = np.vstack([candidates, deterministic, tou])
         points = office.points_from_action(actions)
-        costs = np.stack([office.outcome(points, d).cost_usd for d in self.model.predict_all(points)])
+        costs = np.stack([office.outcome(points, d, tariff).cost_usd for d in self.model.predict_all(points)])
         c = len(candidates)
         bounds = rule.bounds(costs[:, : c + 1], costs[:, c + 1])
         kind, index = rule.choose(bounds[:c], float(bounds[c]))
@@ -74,7 +83,8 @@ class EnsembleMixer:
         self.screened.append(
             {"day": int(day), "deployed": kind, "index": index, "candidates": c, "failed": failed,
              "bound_usd": 0.0 if kind == DEPLOYED_TOU else float(bounds[row]), "points": points[row].tolist(),
-             "bounds_usd": [float(b) for b in bounds[: c + 1]]}
+             "bounds_usd": [float(b) for b in bounds[: c + 1]],
+             "tariff": None if tariff is None else np.asarray(tariff, float).tolist()}
         )  # fmt: skip
         return actions[row]
 
@@ -94,9 +104,9 @@ class EnsembleMixer:
     def before_iteration(self, real_days: int, iteration: int, env: OfficeEnv) -> list[dict[str, Any]]:
         return []
 
-    def observe(self, points: np.ndarray, demand_wh: np.ndarray) -> None:
+    def observe(self, points: np.ndarray, demand_wh: np.ndarray, profiles: np.ndarray | None = None) -> None:
         """This iteration's real days: into the ensemble's data (scored, then fit, when due)."""
-        self.online.add(points, demand_wh)
+        self.online.add(points, demand_wh, profiles)
 
     def sample(self, module: Any, real_days: int) -> dict[str, np.ndarray] | None:
         """floor(M(e) T) planning transitions, less those the members disagree on."""
@@ -105,9 +115,10 @@ class EnsembleMixer:
         n = self.schedule.planning_days(self.online.tracked_error, real_days)
         if n == 0:
             return None
-        columns, points = self._rollouts.sample(module, self.model, n)
+        columns, points, profiles = self._rollouts.sample(module, self.model, n)
         if self.max_disagreement is not None:
-            keep = self.model.cost_spread(self.online.office, points) <= self.max_disagreement
+            spread = self.model.cost_spread(self.online.office, points, self.online.tariffs(profiles))
+            keep = spread <= self.max_disagreement
             self.filtered_days += int((~keep).sum())
             if not keep.any():
                 return None
@@ -141,7 +152,7 @@ class EnsembleMixer:
         self.filtered_days = int(state["filtered_days"])
         self.screened = [dict(r) for r in state["screened"]]
         self.screened_out = int(state["screened_out"])
-        self._rollouts = PlanningRollouts()
+        self._rollouts = PlanningRollouts(self._seed)
 
     def save(self, folder: Any) -> None:
         """The ensemble (OnlineEnsemble.save) and, when screening, the screened days' records."""

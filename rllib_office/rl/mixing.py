@@ -64,7 +64,8 @@ class PlanningMixer:
         self.planning_days = 0
         self._points = np.zeros((0, HOURS))  # the model's data days
         self._demand = np.zeros((0, HOURS))
-        self._rollouts = PlanningRollouts()
+        self._seed = int(settings.get("seed", 0))
+        self._rollouts = PlanningRollouts(self._seed)
 
     @property
     def ratio(self) -> float:
@@ -90,8 +91,9 @@ class PlanningMixer:
             self.model = fit_planning_model(self.config, self._points, self._demand, office_of(self.config))
         return rows
 
-    def observe(self, points: np.ndarray, demand_wh: np.ndarray) -> None:
-        """The run's real days (points, mean demand), kept until `data_days` when data is `own`."""
+    def observe(self, points: np.ndarray, demand_wh: np.ndarray, profiles: np.ndarray | None = None) -> None:
+        """The run's real days (points, mean demand), kept until `data_days` when data is `own`
+        (DAgger's model bills one fixed tariff: the days' `profiles` are all 0)."""
         if self.data != "own" or len(self._points) >= self.config.data_days:
             return
         room = self.config.data_days - len(self._points)
@@ -108,7 +110,7 @@ class PlanningMixer:
         n = self.schedule.planning_days(self.blend_iterations, real_days)
         if n == 0:
             return None
-        columns, _ = self._rollouts.sample(module, self.model, n)
+        columns, _, _ = self._rollouts.sample(module, self.model, n)
         self.planning_days += n
         return columns
 
@@ -127,33 +129,43 @@ class PlanningMixer:
         self.planning_days = int(state["planning_days"])
         self._points, self._demand = np.asarray(state["points"]), np.asarray(state["demand"])
         self.model = None if state["model"] is None else PlanningModel.from_state(state["model"])
-        self._rollouts = PlanningRollouts()  # planning episodes restart (one-day episodes: nothing lost)
+        self._rollouts = PlanningRollouts(self._seed)  # planning episodes restart (one-day episodes: nothing lost)
 
 
 class PlanningRollouts:
     """Planning days of one model, sampled with the learner's exploration policy on
-    `PlanningEnv` instances kept between iterations (rebuilt when the model changes)."""
+    `PlanningEnv` instances kept between iterations (rebuilt when the model changes).
 
-    def __init__(self) -> None:
+    Each env is reset with its own seed from (`seed`, how many envs were made before it), so the
+    price profiles a real-time-price office draws for planning days repeat with the run's seed
+    (a fixed-tariff office draws nothing). They are not checkpointed: a resumed run makes its
+    planning envs afresh, from the same seeds."""
+
+    def __init__(self, seed: int = 0) -> None:
+        self._seed = seed
+        self._made = 0
         self._model: Any = None
         self._envs: list[PlanningEnv] = []
         self._obs: list[np.ndarray] = []
 
-    def sample(self, module: Any, model: Any, n: int) -> tuple[dict[str, np.ndarray], np.ndarray]:
-        """n planning transitions (RLlib columns) and the points each day deployed (n, 10)."""
+    def sample(self, module: Any, model: Any, n: int) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
+        """n planning transitions (RLlib columns), the points each day deployed (n, 10) and each
+        day's tariff as its catalogue index (n,)."""
         if model is not self._model:
             self._model, self._envs, self._obs = model, [], []
         while len(self._envs) < n:
             env = PlanningEnv(model)
             self._envs.append(env)
-            self._obs.append(env.reset()[0])
+            seed = int(np.random.SeedSequence([self._seed, self._made]).generate_state(1)[0])
+            self._made += 1
+            self._obs.append(env.reset(seed=seed)[0])
         obs = np.stack(self._obs[:n])
         actions = explore_actions(module, obs, self._envs[0].action_space)
         rewards, next_obs, terminateds = np.empty(n, np.float32), np.empty_like(obs), np.empty(n, np.bool_)
-        points = np.empty((n, HOURS))
+        points, profiles = np.empty((n, HOURS)), np.empty(n, np.int64)
         for k, (env, action) in enumerate(zip(self._envs[:n], actions, strict=True)):
             next_obs[k], rewards[k], terminateds[k], truncated, info = env.step(action)
-            points[k] = info["points"]
+            points[k], profiles[k] = info["points"], info["profile"]
             self._obs[k] = env.reset()[0] if terminateds[k] or truncated else next_obs[k]
         columns = {
             Columns.OBS: obs,
@@ -162,7 +174,7 @@ class PlanningRollouts:
             Columns.NEXT_OBS: next_obs,
             Columns.TERMINATEDS: terminateds,
         }
-        return columns, points
+        return columns, points, profiles
 
 
 def explore_actions(module: Any, obs: np.ndarray, space: gym.spaces.Box) -> np.ndarray:

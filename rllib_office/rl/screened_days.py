@@ -3,7 +3,8 @@
 The env runners cannot ask the planning ensemble which exploratory action to deploy, so on a
 screened iteration the driver deploys the days itself, on its own copy of the target office:
 each day it draws `screen_candidates` actions of the exploration policy, lets the ensemble's
-screen (`EnsembleMixer.screen`) choose among them, the deterministic policy's action and TOU's,
+screen (`EnsembleMixer.screen`) choose among them, the deterministic policy's action and TOU's
+(all billed at the day's tariff: in a real-time-price office, the profile drawn for the day),
 and steps its office with the one chosen. The days are recorded as the env runners' are (one
 `DayBatch`), so the tables, transitions and model data do not depend on who deployed them.
 
@@ -52,13 +53,13 @@ class ScreenedDays:
         """`n_days` real days, each the screen's choice among the exploration policy's candidates
         (`module`'s), the deterministic policy's action and TOU's; logged in `day_log`."""
         env, rule = self._office(), mixer.screen_rule
-        tou = tou_action(env.scenario).astype(np.float32)
         days = DayBatch(day_log, iteration)
         for _ in range(n_days):
-            obs = self._obs
+            obs, tariff = self._obs, env.day_tariff()  # today's tariff: a real-time-price office's drawn one
+            tou = tou_action(env.scenario, tariff).astype(np.float32)
             candidates = explore_actions(module, np.repeat(obs[None], rule.candidates, axis=0), env.action_space)
             greedy = np.clip(deterministic(obs)[0], -1.0, 1.0).astype(np.float32)
-            action = mixer.screen(len(day_log), candidates, greedy, tou)
+            action = mixer.screen(len(day_log), candidates, greedy, tou, tariff)
             next_obs, reward, terminated, truncated, info = env.step(action)
             days.add(obs, action, reward, next_obs, terminated, info)
             self._obs = env.reset()[0] if terminated or truncated else next_obs

@@ -133,14 +133,18 @@ class OfficeEnv(gym.Env):
         """The pending day's observation (what the last reset or step returned)."""
         return self._get_obs()
 
+    def day_tariff(self) -> np.ndarray | None:
+        """The pending day's tariff ($/kWh, the catalogue's profile the observation shows); None
+        for an office of one fixed tariff (its Office bills that one)."""
+        return self._catalogue[self._profile] if self.scenario.tariffs is not None else None
+
     def _day_outcome(self, points: np.ndarray) -> DayOutcome:
         """The day's outcome for points (1, 10): the simulator's (the planning env predicts it).
 
         A noisy office draws the day's workers from the env's generator; the day's tariff is the
         catalogue's profile shown in the observation."""
         rng = self.np_random if self.scenario.noise is not None else None
-        tariff = self._catalogue[self._profile] if self.scenario.tariffs is not None else None
-        return self.office.evaluate(points, rng=rng, tariff=tariff)
+        return self.office.evaluate(points, rng=rng, tariff=self.day_tariff())
 
     def step(self, action: np.ndarray):
         a = np.asarray(action)

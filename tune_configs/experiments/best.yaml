@@ -7,9 +7,9 @@
 # Offline-Online SAC nearer the oracle).
 #   rllib-office train best --out results/best                      # needs results/pretrain_sac
 #   rllib-office train best --out results/best_noisy --set scenario=officelearn-2021-noisy
-# Any fixed-tariff office (officelearn-2021, -noisy, mixed-office: a 200-day smoke on the noisy one
-# ran here); not real-time prices yet: the planning ensemble bills one fixed tariff, and a
-# scenario drawing each day's tariff is refused in one line.
+# Any of the offices (officelearn-2021, -noisy, mixed-office, -rtp: the ensemble bills each day at
+# its own tariff); on the rtp office start it from the pretraining on the rtp dataset, as the
+# harder_offices sweep does: --set init_from=results/pretrain_sac_rtp (pretrain_sac_rtp.yaml).
 extends: offline_reverse_dagger_sac.yaml
 name: best
 description: Offline-Reverse-DAgger SAC with model-screened exploration (8 candidates a day), 2,000 real days.

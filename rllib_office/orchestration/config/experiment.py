@@ -315,11 +315,11 @@ class Experiment(OfficeChoice):
 
     def _check_planning(self) -> None:
         """The planning model's config loads, and its data days fit the run's schedule."""
-        if (self.planning is not None or self.ensemble is not None) and self.office.tariffs is not None:
-            part = "planning" if self.planning is not None else "ensemble"
+        if self.planning is not None and self.office.tariffs is not None:
             raise ConfigError(
-                f"experiment {self.name!r}: {part}: the planning model bills one fixed tariff, and scenario "
-                f"{self.scenario!r} draws each day's tariff (real-time prices); use a kind without `{part}` there"
+                f"experiment {self.name!r}: planning: DAgger's data days are billed at one fixed TOU tariff, and "
+                f"scenario {self.scenario!r} draws each day's tariff (real-time prices); use a Reverse DAgger "
+                "kind (its ensemble bills each day's tariff) or a kind without `planning` there"
             )
         self._check_ensemble()
         if self.planning is None:

@@ -78,6 +78,7 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
         settings = {
             "model": exp.planning_model_config().model_dump(mode="json"),
             "data": PLANNING_DATA[exp.kind],
+            "seed": exp.seed,
             "initial_ratio": p.initial_ratio,
             "decay": p.decay,
         }
@@ -86,6 +87,7 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None):
         e = exp.ensemble
         settings = {
             "data": "ensemble",
+            "seed": exp.seed,
             "ensemble": exp.ensemble_config().model_dump(mode="json"),
             "max_ratio": e.max_ratio,
             "error_high_usd": e.error_high_usd,
