@@ -105,9 +105,13 @@ def test_an_interrupted_pretraining_restores_from_its_checkpoint(pretrained):
         algo.stop()
 
 
-def test_offline_online_smoke_starts_from_pretraining(pretrained, tmp_path):
+def test_offline_online_smoke_starts_from_pretraining(pretrained, tmp_path, monkeypatch):
+    """init_from as a user types it, relative to where the command runs (the shipped configs say
+    `results/pretrain_sac`): the Tune trial, which runs in a working folder of its own, finds it."""
     pre_dir, pre = pretrained
-    exp = load_experiment(EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": str(pre_dir)})
+    monkeypatch.chdir(pre_dir.parent)
+    exp = load_experiment(EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": pre_dir.name})
+    assert exp.init_from == str(pre_dir.resolve())
     summary = run_experiment(exp, tmp_path / "run", progress=False)
     assert summary["real_days"] == exp.online.real_days
     assert summary["simulated_days"] == pre["simulated_days"] == summary["simulated_days_pretraining"]

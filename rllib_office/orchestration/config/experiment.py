@@ -206,6 +206,18 @@ class Experiment(OfficeChoice):
     gp: GPOptions | None = None
     score: ScoreParams
 
+    @field_validator("init_from")
+    @classmethod
+    def _absolute_run(cls, value: str | None) -> str | None:
+        """A run folder given relative to where the command runs is made absolute there, as
+        `pretrain.dataset` is: Tune runs each trial in a working folder of its own, where the
+        relative path (the shipped configs' `results/pretrain_sac`) names nothing."""
+        from rllib_office.storage import is_uri
+
+        if value is None or is_uri(value):
+            return value
+        return str(Path(value).expanduser().resolve())
+
     @model_validator(mode="after")
     def _parts_match_kind(self) -> Experiment:
         needs = NEEDS[self.kind]
