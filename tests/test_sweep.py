@@ -49,6 +49,7 @@ def _sweep_file(tmp_path: Path, **fields) -> Path:
         ({"sample": {"sac.actor_lr": {"uniform": [0.1, 0.2], "choice": [1]}}}, "sample.sac.actor_lr"),
         ({"sample": {"sac.actor_lr": {"loguniform": [-1.0, 1e-3]}}}, "sac.actor_lr"),
         ({"pretrain": {"experiment": "online_sac_smoke"}}, "pretrain"),
+        ({"pretrain": {"experiment": "pretrain_sac_smoke"}}, "no experiment of the sweep takes `init_from`"),
     ],
 )
 def test_invalid_sweep_fails_in_one_line_naming_the_field(tmp_path, fields, named):
@@ -58,6 +59,9 @@ def test_invalid_sweep_fails_in_one_line_naming_the_field(tmp_path, fields, name
     assert named in msg and "\n" not in msg, msg
     if named == "experiments[1]":
         assert "no_such_experiment.yaml" in msg and "does not exist" in msg
+    if "init_from" in named:  # the way out is named, and it works
+        assert "--set pretrain=null" in msg
+        assert load_sweep(_sweep_file(tmp_path, **fields), {"pretrain": None}).trials == 2
 
 
 def test_invalid_sweep_on_the_command_line_exits_2_before_ray(tmp_path):

@@ -195,7 +195,10 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
             raise ConfigError(f"{source}: pretrain.experiment: {pre.name!r} is not a pretraining (kind {pre.kind!r})")
         pre.check_paths(makeable=True)  # a missing named dataset: run_sweep makes it
         if not any(needs_init.values()):
-            raise ConfigError(f"{source}: pretrain: no experiment of the sweep takes `init_from`")
+            raise ConfigError(
+                f"{source}: pretrain: no experiment of the sweep takes `init_from` (leave the pretraining out: "
+                "--set pretrain=null)"
+            )
         if p.checkpoints != "final" and p.checkpoints > 1 and not all(needs_init.values()):
             plain = next(n for n, v in needs_init.items() if not v)
             raise ConfigError(f"{source}: pretrain.checkpoints: {plain!r} takes no `init_from` to fine-tune")
