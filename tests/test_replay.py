@@ -94,3 +94,40 @@ def test_blended_sample_gives_every_minibatch_its_share_of_offline_rows_whole():
         from_offline = (numbers >= 1000).reshape(4, batch).sum(axis=1)
         assert (from_offline == round(fraction * batch)).all(), (fraction, from_offline)
     assert max(_numbers(blended_sample(real, offline, 2, 16, 0.0))) < 1000
+
+
+class _CountingBuffer(TransitionReplayBuffer):
+    """A buffer that counts the rows it was given (the class the config names)."""
+
+    added = 0
+
+    def add(self, columns: dict[str, np.ndarray]) -> None:
+        _CountingBuffer.added += len(columns[Columns.REWARDS])
+        super().add(columns)
+
+
+def test_the_buffer_class_the_config_names_is_the_one_the_real_days_go_into(ray_session):
+    from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+
+    cfg = algorithm_config(load_experiment("online_sac_smoke")).training(transition_buffer_class=_CountingBuffer)
+    algo = cfg.build_algo()
+    try:
+        algo.train()
+        assert type(algo.local_replay_buffer) is _CountingBuffer and _CountingBuffer.added == len(algo.day_log) > 0
+        assert len(algo.local_replay_buffer) == len(algo.day_log)
+    finally:
+        algo.stop()
+
+
+def test_a_replay_buffer_type_that_would_be_ignored_is_refused():
+    """(An API user's config: the YAML has no such field, so RLlib's own error form is kept.)"""
+    from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+
+    cfg = algorithm_config(load_experiment("online_sac_smoke"))
+    cfg.training(replay_buffer_config={"type": "PrioritizedEpisodeReplayBuffer", "capacity": 1000})
+    with pytest.raises(ValueError, match="would not be used"):
+        cfg.validate()
+    with pytest.raises(ValueError, match="transition_buffer_class"):
+        algorithm_config(load_experiment("online_sac_smoke")).training(transition_buffer_class=dict).validate()

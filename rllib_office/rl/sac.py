@@ -121,6 +121,11 @@ class OfficeSACConfig(SACConfig):
         # Balanced replay ({"input": [dataset folders], "fraction": f}): f of each online update's
         # batch is drawn from these offline transitions, the rest from the real days; None: real only.
         self.offline_replay: dict[str, Any] | None = None
+        # The replay buffer the real days go into (a TransitionReplayBuffer or a subclass; of
+        # `replay_buffer_config` only the capacity is read: RLlib's SAC insists its `type` name an
+        # episode buffer, which the suite's batch path does not use).
+        self.transition_buffer_class: type[TransitionReplayBuffer] = TransitionReplayBuffer
+        self.replay_buffer_config = {"type": "EpisodeReplayBuffer", "capacity": 1_000_000}
 
     @override(SACConfig)
     def training(
@@ -140,6 +145,7 @@ class OfficeSACConfig(SACConfig):
         eval_env_config: dict[str, Any] = NotProvided,
         planning: dict[str, Any] | None = NotProvided,
         offline_replay: dict[str, Any] | None = NotProvided,
+        transition_buffer_class: type[TransitionReplayBuffer] = NotProvided,
         **kwargs: Any,
     ) -> OfficeSACConfig:
         super().training(**kwargs)
@@ -158,6 +164,7 @@ class OfficeSACConfig(SACConfig):
             "eval_env_config": eval_env_config,
             "planning": planning,
             "offline_replay": offline_replay,
+            "transition_buffer_class": transition_buffer_class,
         }
         for key, value in given.items():
             if value is not NotProvided:
@@ -197,6 +204,15 @@ class OfficeSACConfig(SACConfig):
         if self.offline_replay is not None and not 0 <= self.offline_replay.get("fraction", -1) < 1:
             got = self.offline_replay.get("fraction")
             self._value_error(f"offline_replay['fraction'] must be in [0, 1) (got {got!r})")
+        buffer = self.transition_buffer_class
+        if not (isinstance(buffer, type) and issubclass(buffer, TransitionReplayBuffer)):
+            self._value_error(f"transition_buffer_class must be a TransitionReplayBuffer class (got {buffer!r})")
+        rllib_type = self.replay_buffer_config.get("type")
+        if not self.is_offline and rllib_type != "EpisodeReplayBuffer":
+            self._value_error(
+                f"replay_buffer_config['type'] {rllib_type!r} would not be used: the real days go into "
+                "transition_buffer_class; leave the type 'EpisodeReplayBuffer' (RLlib's SAC checks it)"
+            )
         sources = (*DATA_SOURCES, ENSEMBLE_DATA)
         if self.planning is not None and self.planning.get("data") not in sources:
             self._value_error(f"planning['data'] must be one of {sources} (got {self.planning.get('data')!r})")
@@ -232,11 +248,11 @@ class OfficeSAC(SAC):
 
     @override(SAC)
     def _create_local_replay_buffer_if_necessary(self, config: Any) -> TransitionReplayBuffer | None:
-        """The suite's transition buffer in place of RLlib's episode buffers (online only)."""
+        """The configured transition buffer in place of RLlib's episode buffers (online only)."""
         if self.config.is_offline:
             return None
         capacity = int(self.config.replay_buffer_config.get("capacity", 1_000_000))
-        return TransitionReplayBuffer(capacity, seed=self.config.seed or 0)
+        return self.config.transition_buffer_class(capacity, seed=self.config.seed or 0)
 
     def _offline_replay_buffer(self) -> TransitionReplayBuffer | None:
         """The offline transitions of balanced replay, read once (`offline_replay`), or None."""
