@@ -1,10 +1,10 @@
 # The suite's best controller for the future-work goal (issue 15: data cost 0 in every seed, then
 # cheap early days, then near the oracle by day 1,000), as measured in the future_work sweep
-# (docs/results.md, 3 seeds x 2,000 days, officelearn-2021; this controller 5 seeds): Offline-
-# Reverse-DAgger SAC with model-screened exploration, the only controller there with data cost 0
-# in every seed (5 of 5) and the lowest regret over the first 1,000 days among those ($18,633 +-
-# 1,180). It does not reach the other two goals (CMA-ES is cheaper over days 100-249;
-# Offline-Online SAC nearer the oracle).
+# (docs/results.md, 7 controllers x 5 seeds x 2,000 days, officelearn-2021): Offline-Reverse-DAgger
+# SAC with model-screened exploration, with the unscreened one the only controllers there with
+# data cost 0 in every seed (5 of 5), and of the two the lower regret over the first 1,000 days
+# ($18,633 +- 1,180). It does not reach the other two goals (CMA-ES is cheaper over days 100-249;
+# no controller is within 2% of the oracle by day 1,000 in every seed).
 #   rllib-office train best --out results/best                      # needs results/pretrain_sac
 #   rllib-office train best --out results/best_noisy --set scenario=officelearn-2021-noisy
 # Any of the offices (officelearn-2021, -noisy, mixed-office, -rtp: the ensemble bills each day at
