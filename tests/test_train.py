@@ -105,6 +105,35 @@ def test_an_interrupted_pretraining_restores_from_its_checkpoint(pretrained):
         algo.stop()
 
 
+def test_a_resumed_pretraining_learns_what_an_uninterrupted_one_does(smoke_dataset, tmp_path):
+    """Saved after 2 iterations and restored into a fresh algorithm, a pretraining's next 2
+    iterations end at the same weights, bit for bit, as 4 uninterrupted ones: torch's stream (the
+    loss's action samples) and the offline sampler's are in the checkpoint (RLlib keeps neither;
+    a resumed pretraining had been another run)."""
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+
+    exp = load_experiment(EXPERIMENTS / "pretrain_sac_smoke.yaml", {"pretrain": {"dataset": str(smoke_dataset)}})
+
+    def run(iterations: int, restore: Path | None = None, save: Path | None = None) -> dict:
+        # One at a time: building an algorithm seeds the process's torch stream (the seed's).
+        algo = algorithm_config(exp).build_algo()
+        try:
+            if restore is not None:
+                algo.restore_from_path(restore)
+            for _ in range(iterations):
+                algo.train()
+            if save is not None:
+                algo.save_to_path(save)
+            return {k: v.clone() for k, v in algo.module.state_dict().items()}
+        finally:
+            algo.stop()
+
+    want = run(4)
+    run(2, save=tmp_path / "ck")
+    got = run(2, restore=tmp_path / "ck")
+    assert all(torch.equal(want[k], got[k]) for k in want), "the resumed pretraining drew other samples"
+
+
 def test_offline_online_smoke_starts_from_pretraining(pretrained, tmp_path, monkeypatch):
     """init_from as a user types it, relative to where the command runs (the shipped configs say
     `results/pretrain_sac`): the Tune trial, which runs in a working folder of its own, finds it."""

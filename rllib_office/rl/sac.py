@@ -499,6 +499,11 @@ class OfficeSAC(SAC):
             **(self.input.get_state() if self.input else {"replay": None, "mixer": None}),
             # A noisy office's draws on the screened days, and the pending day (OfficeEnv.day_state).
             "screen_office": self.screened.get_state(),
+            # The random streams RLlib leaves out of its checkpoint, so a resumed run draws what an
+            # uninterrupted one would: torch's (SAC's action samples in the loss and, with the
+            # driver's own env runner, the exploration) and the offline input's sampler.
+            "torch_rng": torch.get_rng_state(),
+            "offline_sampler": self.offline_data.buffer.rng_state() if self.config.is_offline else None,
         }
         return state
 
@@ -515,6 +520,11 @@ class OfficeSAC(SAC):
         if self.input is not None:
             self.input.set_state(office)
         self.screened.set_state(office.get("screen_office"))
+        # Checkpoints from before the streams were kept restore without them (as they did).
+        if office.get("torch_rng") is not None:
+            torch.set_rng_state(office["torch_rng"])
+        if office.get("offline_sampler") is not None and self.config.is_offline:
+            self.offline_data.buffer.set_rng_state(office["offline_sampler"])
 
 
 def _mixer(settings: dict[str, Any]) -> PlanningMixer | EnsembleMixer:
