@@ -36,6 +36,13 @@ def is_uri(ref: str | Path) -> bool:
     return m is not None and m[1].lower() != "file"
 
 
+def absolute(ref: str) -> str:
+    """A local path made absolute where the command runs; a URI as it is. Configs name folders
+    relative to the command's folder, and Tune runs each trial in a working folder of its own,
+    where the relative path names nothing."""
+    return ref if is_uri(ref) else str(Path(ref).expanduser().resolve())
+
+
 def stage_root() -> Path:
     from rllib_office.paths import cache_dir
 

@@ -149,7 +149,7 @@ class OnlineEnsemble:
         if self.ensemble is None or start < self.fitted_days:
             raise ValueError(f"days from {start} were fit on (the ensemble saw the first {self.fitted_days})")
         p, d = self.points[start:stop], self.demand[start:stop]
-        g = self.tariffs(self.profiles[start:stop])
+        g = self.office.scenario.day_tariffs(self.profiles[start:stop])
         model = prediction_errors(self.ensemble.predict(p), self.office, p, d, g)
         mean = self.demand[: self.fitted_days].mean(axis=0)
         constant = prediction_errors(np.broadcast_to(mean, d.shape), self.office, p, d, g)
@@ -163,13 +163,6 @@ class OnlineEnsemble:
             usd_per_day_mae=model["usd_per_day_mae"],
             constant_usd_per_day_mae=constant["usd_per_day_mae"],
         )
-
-    def tariffs(self, profiles: np.ndarray) -> np.ndarray | None:
-        """The days' tariffs (N, 10) from their catalogue indices; None in an office of one fixed
-        tariff (its Office bills that one)."""
-        if self.office.scenario.tariffs is None:
-            return None
-        return self.office.scenario.tariff_catalogue[np.asarray(profiles, np.int64)]
 
     def refit(self) -> None:
         """Every member on its bootstrap resample of all the days so far."""

@@ -117,7 +117,8 @@ class EnsembleMixer:
             return None
         columns, points, profiles = self._rollouts.sample(module, self.model, n)
         if self.max_disagreement is not None:
-            spread = self.model.cost_spread(self.online.office, points, self.online.tariffs(profiles))
+            office = self.online.office
+            spread = self.model.cost_spread(office, points, office.scenario.day_tariffs(profiles))
             keep = spread <= self.max_disagreement
             self.filtered_days += int((~keep).sum())
             if not keep.any():

@@ -136,7 +136,7 @@ class OfficeEnv(gym.Env):
     def day_tariff(self) -> np.ndarray | None:
         """The pending day's tariff ($/kWh, the catalogue's profile the observation shows); None
         for an office of one fixed tariff (its Office bills that one)."""
-        return self._catalogue[self._profile] if self.scenario.tariffs is not None else None
+        return self.scenario.day_tariffs(self._profile)
 
     def _day_outcome(self, points: np.ndarray) -> DayOutcome:
         """The day's outcome for points (1, 10): the simulator's (the planning env predicts it).

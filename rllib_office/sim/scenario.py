@@ -281,6 +281,13 @@ class Scenario(ConfigModel):
         cat.flags.writeable = False
         return cat
 
+    def day_tariffs(self, profiles: np.ndarray | int) -> np.ndarray | None:
+        """The tariffs of days by their catalogue indices (an int: one day's (10,); an array:
+        (N, 10)); None for a scenario of one fixed tariff (its Office bills that one)."""
+        if self.tariffs is None:
+            return None
+        return self.tariff_catalogue[np.asarray(profiles, np.int64)]
+
     @property
     def price_high(self) -> float:
         """The highest price a day can have: the observation's bound (a catalogue's whole range,

@@ -105,15 +105,12 @@ class PretrainSchedule(ConfigModel):
     @field_validator("dataset")
     @classmethod
     def _absolute(cls, value: str) -> str:
-        """A folder given relative to where the command runs is made absolute there: Tune runs
-        each trial in a working folder of its own, where the relative path names nothing (a
-        fine-tuning's balanced replay reads it from the pretraining's experiment.json)."""
+        """A folder is made absolute where the command runs (storage.absolute; a fine-tuning's
+        balanced replay reads it from the pretraining's experiment.json); a dataset's name stays."""
         from rllib_office.data.locate import dataset_name
-        from rllib_office.storage import is_uri
+        from rllib_office.storage import absolute
 
-        if is_uri(value) or dataset_name(value) is not None:
-            return value
-        return str(Path(value).expanduser().resolve())
+        return value if dataset_name(value) is not None else absolute(value)
 
     def dataset_path(self) -> Path:
         from rllib_office.data.locate import dataset_location
@@ -209,14 +206,12 @@ class Experiment(OfficeChoice):
     @field_validator("init_from")
     @classmethod
     def _absolute_run(cls, value: str | None) -> str | None:
-        """A run folder given relative to where the command runs is made absolute there, as
-        `pretrain.dataset` is: Tune runs each trial in a working folder of its own, where the
-        relative path (the shipped configs' `results/pretrain_sac`) names nothing."""
-        from rllib_office.storage import is_uri
+        """A run folder is made absolute where the command runs (storage.absolute), as
+        `pretrain.dataset` is: inside a Tune trial the shipped configs' `results/pretrain_sac`
+        would name nothing."""
+        from rllib_office.storage import absolute
 
-        if value is None or is_uri(value):
-            return value
-        return str(Path(value).expanduser().resolve())
+        return None if value is None else absolute(value)
 
     @model_validator(mode="after")
     def _parts_match_kind(self) -> Experiment:
