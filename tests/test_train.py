@@ -134,6 +134,41 @@ def test_a_resumed_pretraining_learns_what_an_uninterrupted_one_does(smoke_datas
     assert all(torch.equal(want[k], got[k]) for k in want), "the resumed pretraining drew other samples"
 
 
+def test_a_resumed_online_run_deploys_and_learns_what_an_uninterrupted_one_does(tmp_path):
+    """Saved after 3 iterations and restored into a fresh algorithm, an Online SAC run on the noisy
+    office deploys the same points, bills the same noisy days and ends at the same weights, bit
+    for bit, as 6 uninterrupted iterations. RLlib rebuilds the env runner on restore: its envs'
+    generators (the workers' noise) and the exploring draw an uninterrupted runner makes before
+    its autoreset are kept by rl/runner_continuity.py (a resumed run had deployed other days)."""
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+
+    exp = load_experiment(
+        EXPERIMENTS / "online_sac_smoke.yaml",
+        {"scenario": "officelearn-2021-noisy", "online": {"learning_starts_days": 20}},
+    )
+
+    def run(iterations: int, restore: Path | None = None, save: Path | None = None) -> tuple[dict, dict]:
+        algo = algorithm_config(exp).build_algo()  # one at a time: a build seeds torch's stream
+        try:
+            if restore is not None:
+                algo.restore_from_path(restore)
+            for _ in range(iterations):
+                algo.train()
+            if save is not None:
+                algo.save_to_path(save)
+            return {k: v.clone() for k, v in algo.module.state_dict().items()}, algo.day_log.get_state()
+        finally:
+            algo.stop()
+
+    want, want_days = run(6)
+    run(3, save=tmp_path / "ck")
+    got, got_days = run(3, restore=tmp_path / "ck")
+    assert len(got_days["day"]) == len(want_days["day"]) == 6 * exp.online.days_per_iteration
+    np.testing.assert_array_equal(got_days["points"], want_days["points"], "the resumed run explored otherwise")
+    np.testing.assert_array_equal(got_days["cost_usd"], want_days["cost_usd"], "the resumed run billed other days")
+    assert all(torch.equal(want[k], got[k]) for k in want), "the resumed run learned otherwise"
+
+
 def test_offline_online_smoke_starts_from_pretraining(pretrained, tmp_path, monkeypatch):
     """init_from as a user types it, relative to where the command runs (the shipped configs say
     `results/pretrain_sac`): the Tune trial, which runs in a working folder of its own, finds it."""

@@ -60,6 +60,7 @@ from rllib_office.rl.module import SACMLPTorchRLModule
 from rllib_office.rl.offline_input import transition_buffer
 from rllib_office.rl.registration import register as register_envs
 from rllib_office.rl.replay import TransitionReplayBuffer, learner_batch
+from rllib_office.rl.runner_continuity import RunnerContinuity
 from rllib_office.rl.screened_days import ScreenedDays
 
 # Result keys of DAgger's blending (beside rllib_office.control.tables's, which every controller reports).
@@ -236,6 +237,7 @@ class OfficeSAC(SAC):
         self._eval_env: gym.Env | None = None
         # Reverse DAgger's screened days, deployed by the driver on its own copy of the office.
         self.screened = ScreenedDays(self.config.env, self.config.env_config, self.config.seed)
+        self.runner_continuity = RunnerContinuity()  # the driver's env runner across a checkpoint
         self.mixer = _mixer(self.config.planning) if self.config.planning else None
         # Online, every minibatch comes through the blending input (real, planning, offline rows).
         self.input: BlendingInput | None = None
@@ -354,7 +356,11 @@ class OfficeSAC(SAC):
         """This iteration's real days: the stochastic policy's when it explores now, else the
         deterministic policy's (`explore_every_iterations`; always before learning starts)."""
         cfg = self.config
-        if self._real_days() < cfg.learning_starts_days or self.iteration % cfg.explore_every_iterations == 0:
+        explore = self._real_days() < cfg.learning_starts_days or self.iteration % cfg.explore_every_iterations == 0
+        local = self._driver_runner()
+        if local is not None:
+            self.runner_continuity.before_sample(local, explore)
+        if explore:
             return synchronous_parallel_sample(
                 worker_set=self.env_runner_group,
                 concat=True,
@@ -362,12 +368,19 @@ class OfficeSAC(SAC):
                 _uses_new_env_runners=True,
                 _return_metrics=True,
             )
-        runners = self.env_runner_group
-        if runners.num_remote_env_runners() == 0:
-            local = runners.local_env_runner
+        if local is not None:
             return local.sample(explore=False), [local.get_metrics()]
-        out = runners.foreach_env_runner(lambda w: (w.sample(explore=False), w.get_metrics()), local_env_runner=False)
+        out = self.env_runner_group.foreach_env_runner(
+            lambda w: (w.sample(explore=False), w.get_metrics()), local_env_runner=False
+        )
         return [ep for episodes, _ in out for ep in episodes], [m for _, m in out]
+
+    def _driver_runner(self) -> Any | None:
+        """The driver's own env runner when it is the only one (no remote runners), else None."""
+        runners = self.env_runner_group
+        if runners is None or runners.num_remote_env_runners() > 0:
+            return None
+        return runners.local_env_runner
 
     def _screens_now(self) -> bool:
         """Real days are screened in exploring iterations once the ensemble exists (and a rule is set)."""
@@ -504,6 +517,8 @@ class OfficeSAC(SAC):
             # driver's own env runner, the exploration) and the offline input's sampler.
             "torch_rng": torch.get_rng_state(),
             "offline_sampler": self.offline_data.buffer.rng_state() if self.config.is_offline else None,
+            # The driver's env runner's envs (RLlib rebuilds them on restore): runner_continuity.py.
+            "env_runner": self.runner_continuity.get_state(local) if (local := self._driver_runner()) else None,
         }
         return state
 
@@ -525,6 +540,8 @@ class OfficeSAC(SAC):
             torch.set_rng_state(office["torch_rng"])
         if office.get("offline_sampler") is not None and self.config.is_offline:
             self.offline_data.buffer.set_rng_state(office["offline_sampler"])
+        if (local := self._driver_runner()) is not None:
+            self.runner_continuity.set_state(local, office.get("env_runner"))
 
 
 def _mixer(settings: dict[str, Any]) -> PlanningMixer | EnsembleMixer:

@@ -77,6 +77,7 @@ class OfficeEnv(gym.Env):
         self._price_obs = self._catalogue[0].astype(np.float32)
         self._day = 0
         self._prev_demand = np.ones(HOURS)
+        self._continue_from: dict[str, Any] | None = None  # a generator state the next reset takes
 
     def _draw_profile(self) -> None:
         """The next day's tariff, uniformly from the catalogue (nothing to draw for a fixed one)."""
@@ -98,13 +99,23 @@ class OfficeEnv(gym.Env):
         return np.concatenate(chunks).astype(np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
-        super().reset(seed=seed)
+        if self._continue_from is not None:  # a restored env continues its generator (continue_generator)
+            super().reset()
+            self.np_random.bit_generator.state, self._continue_from = self._continue_from, None
+        else:
+            super().reset(seed=seed)
         if options:
             raise ConfigError(f"reset: unknown options {sorted(options)}; this env takes none")
         self._day = 0
         self._prev_demand = np.ones(HOURS)
         self._draw_profile()
         return self._get_obs(), {}
+
+    def continue_generator(self, state: dict[str, Any]) -> None:
+        """Make the next reset continue from this generator state (`np_random.bit_generator.state`)
+        instead of seeding: a checkpointed env runner's envs, rebuilt on restore and reset with
+        the run's seed, then draw the days an uninterrupted run's envs would."""
+        self._continue_from = state
 
     def day_state(self) -> dict[str, Any]:
         """What the office carries from one day to the next: its generator (a noisy office's draws,
