@@ -307,6 +307,13 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
     assert any(r["iterations_since_restore"] < r["training_iteration"] for r in rows), "not restored"
     # ... and the algorithm's own state came back with Tune's counters: 10 real days per iteration.
     assert all(r["real_days"] == 10 * r["training_iteration"] for r in rows) and rows[-1]["real_days"] == 400
+    # ... and it went on as the uninterrupted run does, to the day (the same points, the same bills).
+    exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml", {"online": {"real_days": 400}})
+    run_experiment(exp, tmp_path / "whole", progress=False)
+    whole = pd.read_parquet(tmp_path / "whole" / "days.parquet")
+    same = [np.array_equal(a, b) for a, b in zip(days["points"], whole["points"], strict=True)]
+    assert all(same), f"the resumed run deployed other points from day {same.index(False)} on"
+    assert days["cost_usd"].tolist() == whole["cost_usd"].tolist()
 
 
 @pytest.mark.parametrize(
