@@ -10,6 +10,7 @@
 # Any of the offices (officelearn-2021, -noisy, mixed-office, -rtp: the ensemble bills each day at
 # its own tariff); on the rtp office start it from the pretraining on the rtp dataset, as the
 # harder_offices sweep does: --set init_from=results/pretrain_sac_rtp (pretrain_sac_rtp.yaml).
+# Measured on the noisy and rtp offices too, 5 seeds each (docs/offices.md; future_work_rtp.yaml).
 extends: offline_reverse_dagger_sac.yaml
 name: best
 description: Offline-Reverse-DAgger SAC with model-screened exploration (8 candidates a day), 2,000 real days.
