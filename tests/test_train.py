@@ -105,32 +105,33 @@ def test_an_interrupted_pretraining_restores_from_its_checkpoint(pretrained):
         algo.stop()
 
 
+def _train_in_process(exp, iterations: int, restore: Path | None = None, save: Path | None = None) -> tuple[dict, dict]:
+    """Build the experiment's algorithm (restored from `restore`), train `iterations`, save to
+    `save`; its weights and day table. One at a time: a build seeds the process's torch stream."""
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+
+    algo = algorithm_config(exp).build_algo()
+    try:
+        if restore is not None:
+            algo.restore_from_path(restore)
+        for _ in range(iterations):
+            algo.train()
+        if save is not None:
+            algo.save_to_path(save)
+        return {k: v.clone() for k, v in algo.module.state_dict().items()}, algo.day_log.get_state()
+    finally:
+        algo.stop()
+
+
 def test_a_resumed_pretraining_learns_what_an_uninterrupted_one_does(smoke_dataset, tmp_path):
     """Saved after 2 iterations and restored into a fresh algorithm, a pretraining's next 2
     iterations end at the same weights, bit for bit, as 4 uninterrupted ones: torch's stream (the
     loss's action samples) and the offline sampler's are in the checkpoint (RLlib keeps neither;
     a resumed pretraining had been another run)."""
-    from rllib_office.orchestration.training.algo_config import algorithm_config
-
     exp = load_experiment(EXPERIMENTS / "pretrain_sac_smoke.yaml", {"pretrain": {"dataset": str(smoke_dataset)}})
-
-    def run(iterations: int, restore: Path | None = None, save: Path | None = None) -> dict:
-        # One at a time: building an algorithm seeds the process's torch stream (the seed's).
-        algo = algorithm_config(exp).build_algo()
-        try:
-            if restore is not None:
-                algo.restore_from_path(restore)
-            for _ in range(iterations):
-                algo.train()
-            if save is not None:
-                algo.save_to_path(save)
-            return {k: v.clone() for k, v in algo.module.state_dict().items()}
-        finally:
-            algo.stop()
-
-    want = run(4)
-    run(2, save=tmp_path / "ck")
-    got = run(2, restore=tmp_path / "ck")
+    want, _ = _train_in_process(exp, 4)
+    _train_in_process(exp, 2, save=tmp_path / "ck")
+    got, _ = _train_in_process(exp, 2, restore=tmp_path / "ck")
     assert all(torch.equal(want[k], got[k]) for k in want), "the resumed pretraining drew other samples"
 
 
@@ -140,29 +141,13 @@ def test_a_resumed_online_run_deploys_and_learns_what_an_uninterrupted_one_does(
     for bit, as 6 uninterrupted iterations. RLlib rebuilds the env runner on restore: its envs'
     generators (the workers' noise) and the exploring draw an uninterrupted runner makes before
     its autoreset are kept by rl/runner_continuity.py (a resumed run had deployed other days)."""
-    from rllib_office.orchestration.training.algo_config import algorithm_config
-
     exp = load_experiment(
         EXPERIMENTS / "online_sac_smoke.yaml",
         {"scenario": "officelearn-2021-noisy", "online": {"learning_starts_days": 20}},
     )
-
-    def run(iterations: int, restore: Path | None = None, save: Path | None = None) -> tuple[dict, dict]:
-        algo = algorithm_config(exp).build_algo()  # one at a time: a build seeds torch's stream
-        try:
-            if restore is not None:
-                algo.restore_from_path(restore)
-            for _ in range(iterations):
-                algo.train()
-            if save is not None:
-                algo.save_to_path(save)
-            return {k: v.clone() for k, v in algo.module.state_dict().items()}, algo.day_log.get_state()
-        finally:
-            algo.stop()
-
-    want, want_days = run(6)
-    run(3, save=tmp_path / "ck")
-    got, got_days = run(3, restore=tmp_path / "ck")
+    want, want_days = _train_in_process(exp, 6)
+    _train_in_process(exp, 3, save=tmp_path / "ck")
+    got, got_days = _train_in_process(exp, 3, restore=tmp_path / "ck")
     assert len(got_days["day"]) == len(want_days["day"]) == 6 * exp.online.days_per_iteration
     np.testing.assert_array_equal(got_days["points"], want_days["points"], "the resumed run explored otherwise")
     np.testing.assert_array_equal(got_days["cost_usd"], want_days["cost_usd"], "the resumed run billed other days")
