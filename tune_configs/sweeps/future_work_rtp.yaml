@@ -1,9 +1,10 @@
 # The future-work controllers on the real-time-price office: Reverse DAgger SAC with the model
 # screen (its ensemble bills each day at the day's drawn tariff), without pretraining and
-# fine-tuning pretrain_sac_rtp (best.yaml's controller), beside Online SAC, CMA-ES with one points
-# vector and CMA-ES with one search per price profile; officelearn-2021-rtp, 5 seeds, 2,000 real
-# days, policies evaluated on 20 days (20 profiles). The pretrained arm needs
-# results/pretrain_sac_rtp (trained first when missing, from offline_data/rtp).
+# fine-tuning pretrain_sac_rtp (best.yaml's controller; and unscreened), beside Online SAC,
+# CMA-ES with one points vector and CMA-ES with one search per price profile;
+# officelearn-2021-rtp, 5 seeds, 2,000 real days, policies evaluated on 20 days (20 profiles).
+# The pretrained arms need results/pretrain_sac_rtp (trained first when missing, from
+# offline_data/rtp).
 #   rllib-office dataset generate rtp --out offline_data/rtp
 #   rllib-office sweep future_work_rtp --out results/sweeps/future_work_rtp
 #   rllib-office report results/sweeps/future_work_rtp
@@ -20,6 +21,9 @@ experiments:
   - config: best
     label: Offline-Reverse-DAgger SAC screened
     overrides: {online: {eval_days: 20}}
+  - config: offline_reverse_dagger_sac   # unscreened: what the screen does here (kept at 3 seeds: docs/offices.md)
+    label: Offline-Reverse-DAgger SAC
+    overrides: {online: {real_days: 2000, eval_days: 20}}
   - {config: cmaes, label: CMA-ES, overrides: {blackbox: {real_days: 2000, eval_days: 20}}}
   - config: cmaes
     label: CMA-ES per price profile
