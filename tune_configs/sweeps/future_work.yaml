@@ -1,8 +1,9 @@
 # The paper's future work beside what it tried: Reverse DAgger SAC (screened by the online planning
 # ensemble, rllib_office.planning.ensemble) and Offline-Reverse-DAgger SAC with and without the
 # screen (with it: best.yaml) and with the disagreement filter, against Online, Offline-Online and
-# DAgger SAC and the best black-box controller (CMA-ES), officelearn-2021, 5 seeds, 2,000 real days. The Offline-* arms start from
-# pretrain.run (a finished pretrain_sac run; trained first into OUT/pretrain when it is missing).
+# DAgger SAC and the best black-box controller (CMA-ES), officelearn-2021, 5 seeds, 2,000 real
+# days. The Offline-* arms start from pretrain.run (a finished pretrain_sac run; trained first into
+# OUT/pretrain when it is missing).
 #   rllib-office sweep future_work --out results/sweeps/future_work
 #   rllib-office report results/sweeps/future_work
 name: future_work
