@@ -2,9 +2,10 @@
 
 With one-day episodes every transition is terminated, so SAC's Bellman target is the reward
 alone; `SACMLPTorchRLModule` then skips the target networks' (and the next state's policy)
-forward passes, and `OfficeSACTorchLearner.apply_gradients` checks all gradients at once. Two
-learners from the same seed, one with both fast paths and one with RLlib's (targets run, its
-own `apply_gradients`), must produce the same losses, the same parameters and the same random
+forward passes, `OfficeSACTorchLearner.compute_gradients` takes one backward pass of the summed
+losses, and its `apply_gradients` checks all gradients at once. Two learners from the same seed,
+one with the fast paths and one with RLlib's (targets run, a backward pass per optimizer, its own
+`apply_gradients`), must produce the same losses, the same parameters and the same random
 stream, update after update.
 """
 
@@ -42,6 +43,7 @@ def _columns(rng: np.random.Generator, n: int, terminated: np.ndarray) -> dict[s
 def _learner(monkeypatch, fast: bool):
     """A fresh learner of the online experiment (batch 64), seeded; `fast` False: RLlib's paths."""
     monkeypatch.setattr(SACMLPTorchRLModule, "skip_terminal_targets", fast)
+    monkeypatch.setattr(OfficeSACTorchLearner, "single_backward", fast)
     step = OfficeSACTorchLearner.__dict__["apply_gradients"] if fast else SACTorchLearner.apply_gradients
     monkeypatch.setattr(OfficeSACTorchLearner, "apply_gradients", step)
     exp = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml", {"sac": {"batch_size": 64}})

@@ -12,10 +12,13 @@ the fine-tuning rise worse, not better (docs/quickstart.md); it is off (0) by de
 
 from __future__ import annotations
 
+import functools
+import operator
 from typing import Any
 
 import torch
 from ray.rllib.algorithms.sac.torch.sac_torch_learner import SACTorchLearner
+from ray.rllib.core import ALL_MODULES
 from ray.rllib.core.learner.learner import Learner
 from ray.rllib.core.rl_module.apis import TargetNetworkAPI
 from ray.rllib.utils.annotations import override
@@ -27,6 +30,9 @@ POLICY_OPTIMIZER = "policy"  # SACTorchLearner's name of the actor's optimizer
 
 class OfficeSACTorchLearner(SACTorchLearner):
     """SACTorchLearner whose target networks follow every gradient step."""
+
+    # False: RLlib's backward pass per optimizer (the test of the single pass compares both ways).
+    single_backward: bool = True
 
     @override(SACTorchLearner)
     def build(self) -> None:
@@ -73,6 +79,29 @@ class OfficeSACTorchLearner(SACTorchLearner):
             for main, target, tau in self._polyak:  # target <- tau main + (1 - tau) target
                 torch._foreach_lerp_(target, main, tau)
         return out
+
+    @override(SACTorchLearner)
+    def compute_gradients(self, loss_per_module: dict[str, Any], **kwargs: Any) -> dict[Any, Any]:
+        """One backward pass of the sum of SAC's losses, in place of RLlib's one per optimizer.
+
+        Each loss reaches only its own optimizer's parameters: the critics' targets are detached,
+        the actor's loss sees the critics with their parameters' `requires_grad` off (RLlib's
+        forward pass) and the temperature detached, and the temperature's loss sees log pi
+        detached. So in the sum every parameter's gradient comes from one loss alone, through the
+        same operations, with the sum's upstream gradient 1.0 passed on unchanged: the same bits
+        as four passes, for one walk of the graph.
+        """
+        if not self.single_backward:
+            return super().compute_gradients(loss_per_module, **kwargs)
+        params: dict[Any, torch.Tensor] = {}
+        for module_id in set(loss_per_module) - {ALL_MODULES}:
+            for _, optim in self.get_optimizers_for_module(module_id):
+                optim.zero_grad(set_to_none=True)
+                params.update(self.filter_param_dict_for_optimizer(self._params, optim))
+        losses = list(self._temp_losses.values())
+        self._temp_losses.clear()
+        functools.reduce(operator.add, losses).backward()
+        return {pid: p.grad for pid, p in params.items()}
 
     @override(SACTorchLearner)
     def apply_gradients(self, gradients_dict: dict[str, Any]) -> None:

@@ -78,6 +78,19 @@ class SACMLPTorchRLModule(DefaultSACTorchRLModule):
                 self.qf_twin_encoder = _Encoder(keys, mlp([q_in, *hidden], act))
                 self.qf_twin = nn.Linear(q_out, 1)
 
+    def train(self, mode: bool = True) -> SACMLPTorchRLModule:
+        """nn.Module.train, skipped when the module is already in `mode`.
+
+        RLlib's `forward_train` calls `self.train()` for every minibatch, which walks all the
+        submodules to set a flag they already have. The module switches mode only through this
+        method (RLlib's forward passes call it, never a submodule's), so the last mode set here is
+        every submodule's; and its layers (Linear, activations) compute the same in either mode.
+        """
+        if self.__dict__.get("_mode") is not mode:
+            super().train(mode)
+            self._mode = mode
+        return self
+
     @override(DefaultSACTorchRLModule)
     def _forward_train_continuous(self, batch: dict[str, Any]) -> dict[str, Any]:
         """RLlib's forward pass; without the next states' parts when every transition is terminated.

@@ -38,6 +38,7 @@ from ray.rllib.utils.metrics import (
     REPLAY_BUFFER_SAMPLE_TIMER,
     SYNCH_WORKER_WEIGHTS_TIMER,
     TIMERS,
+    WEIGHTS_SEQ_NO,
 )
 
 from rllib_office.control.evaluation import Evaluator
@@ -346,11 +347,21 @@ class OfficeSAC(SAC):
                     batch = learner_batch(self.input.sample(n_updates, batch_size))
                 self._learn(batch, batch_size)
                 with self.metrics.log_time((TIMERS, SYNCH_WORKER_WEIGHTS_TIMER)):
-                    self.env_runner_group.sync_weights(
-                        from_worker_or_learner_group=self.learner_group, inference_only=True
-                    )
+                    self._sync_weights()
         self._maybe_evaluate(new_days)
         self._log_counts()
+
+    def _sync_weights(self) -> None:
+        """The learner's weights to the env runners. With the driver's own runner alone they go
+        straight to it: RLlib's sync would also put them in the object store for remote runners,
+        of which there are none (about 1 ms an iteration)."""
+        local = self._driver_runner()
+        if local is None:
+            self.env_runner_group.sync_weights(from_worker_or_learner_group=self.learner_group, inference_only=True)
+            return
+        component = f"{COMPONENT_LEARNER}/{COMPONENT_RL_MODULE}"
+        state = self.learner_group.get_state(components=[component], inference_only=True)[COMPONENT_LEARNER]
+        local.set_state({k: v for k, v in state.items() if k in (COMPONENT_RL_MODULE, WEIGHTS_SEQ_NO)})
 
     def _sample_days(self) -> tuple[list[Any], list[Any]]:
         """This iteration's real days: the stochastic policy's when it explores now, else the
