@@ -88,8 +88,9 @@ def test_fast_paths_change_no_bit(all_terminated, monkeypatch):
         assert torch.equal(value, without[1][name]), name
     assert torch.equal(with_skip[2], without[2])  # the same random stream from here on
     assert without[3] == [64] * 4  # one target pass per minibatch, on its rows
-    # Skipped only in the minibatches where nothing bootstraps (row 5 is in each update's first).
-    assert with_skip[3] == ([0] * 4 if all_terminated else [64, 0, 64, 0])
+    # No target pass at all in the minibatches where nothing bootstraps (row 5 is in each
+    # update's first), RLlib's full pass in the others.
+    assert with_skip[3] == ([] if all_terminated else [64, 64])
 
 
 def test_a_non_finite_gradient_takes_rllibs_path(monkeypatch):

@@ -18,7 +18,7 @@ from __future__ import annotations
 from typing import Any
 
 import torch
-from ray.rllib.algorithms.sac.sac_learner import QF_TARGET_NEXT
+from ray.rllib.algorithms.sac.sac_learner import ACTION_DIST_INPUTS_NEXT, QF_PREDS, QF_TARGET_NEXT, QF_TWIN_PREDS
 from ray.rllib.algorithms.sac.torch.default_sac_torch_rl_module import DefaultSACTorchRLModule
 from ray.rllib.core.columns import Columns
 from ray.rllib.core.models.base import ENCODER_OUT
@@ -98,20 +98,42 @@ class SACMLPTorchRLModule(DefaultSACTorchRLModule):
         RLlib's target is r + gamma * (1 - terminated) * (Q_target(s', a') - alpha log pi(a'|s')).
         With terminated = 1 the factor (1 - terminated) is +0.0, so the term is +-0.0 for any
         finite Q_target and log pi, and r + gamma * (+-0.0) == r bit for bit: the target networks,
-        the policy on s' and its sample a' are never needed. They are skipped by handing RLlib's
-        pass zero next states; Q_target(s', a') and log pi(a'|s') become zeros (the term is +0.0,
-        the same r); and the generator then draws the (B, action_dim) normals that sampling a'
-        would have drawn (it is the last random draw of the pass), so every later sample and
-        update is unchanged. (A non-finite Q_target would have made the target NaN instead:
-        training would have diverged already.)
+        the policy on s' and its sample a' are never needed. So this pass is RLlib's on the
+        current states alone (`DefaultSACTorchRLModule._forward_train_continuous`, the same
+        operations in the same order); Q_target(s', a') and log pi(a'|s') are zeros (the term is
+        +0.0, the same r); and the generator draws the (B, action_dim) normals that sampling a'
+        would have drawn, where RLlib draws them, so every later sample and update is unchanged.
+        (A non-finite Q_target would have made the target NaN instead: training would have
+        diverged already.)
         """
         terminated = batch.get(Columns.TERMINATEDS)
         if not self.skip_terminal_targets or terminated is None or not bool(terminated.all()):
             return super()._forward_train_continuous(batch)
         obs = batch[Columns.OBS]
-        out = super()._forward_train_continuous({**batch, Columns.NEXT_OBS: obs[:0]})
         n = obs.shape[0]
-        torch.empty((n, *self.action_space.shape), dtype=obs.dtype, device=obs.device).normal_()
-        out[QF_TARGET_NEXT] = torch.zeros(n, dtype=obs.dtype, device=obs.device)
+        pi_features = self.pi_encoder({Columns.OBS: obs})[ENCODER_OUT]
+        taken = {Columns.OBS: obs, Columns.ACTIONS: batch[Columns.ACTIONS]}
+        out = {QF_PREDS: self._qf_forward_train_helper(taken, self.qf_encoder, self.qf)}
+        if self.twin_q:
+            out[QF_TWIN_PREDS] = self._qf_forward_train_helper(taken, self.qf_twin_encoder, self.qf_twin)
+        logits = self.pi(pi_features)
+        out[Columns.ACTION_DIST_INPUTS] = logits
+        out[ACTION_DIST_INPUTS_NEXT] = logits[:0]  # no next states
+        dist = self.get_train_action_dist_cls().from_logits(logits)
+        actions, out["logp_resampled"] = dist.rsample_and_logp()
+        torch.empty((n, *self.action_space.shape), dtype=obs.dtype, device=obs.device).normal_()  # a' ~ pi(s')
         out["logp_next_resampled"] = torch.zeros(n, dtype=obs.dtype, device=obs.device)
+        # The critics on the policy's actions, their parameters' gradients off (RLlib's
+        # "straight-through" pass: the actor's loss reaches the policy through them).
+        critics = [p for net in self._critic_nets() for p in net.parameters()]
+        for param in critics:
+            param.requires_grad = False
+        out["q_curr"] = self.compute_q_values({Columns.OBS: obs, Columns.ACTIONS: actions})
+        for param in critics:
+            param.requires_grad = True
+        out[QF_TARGET_NEXT] = torch.zeros(n, dtype=obs.dtype, device=obs.device)
         return out
+
+    def _critic_nets(self) -> tuple[nn.Module, ...]:
+        twin = (self.qf_twin_encoder, self.qf_twin) if self.twin_q else ()
+        return (self.qf_encoder, self.qf, *twin)
