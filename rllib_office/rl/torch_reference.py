@@ -44,6 +44,8 @@ class TorchSAC:
         self.opt_q2 = torch.optim.Adam(self.q2.parameters(), lr=lr, eps=1e-7)
         self.opt_alpha = torch.optim.Adam([self.log_alpha], lr=lr, eps=1e-7)
         self.huber = nn.HuberLoss(delta=1.0)
+        self._critic_params = [*self.q1.parameters(), *self.q2.parameters()]
+        self._optimizers = (self.opt_q1, self.opt_q2, self.opt_actor, self.opt_alpha)
 
     def _sample(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         mean, log_std = self.actor(obs).chunk(2, dim=-1)
@@ -55,7 +57,13 @@ class TorchSAC:
         return a, logp
 
     def update(self, b: dict[str, torch.Tensor]) -> None:
-        """One gradient step of every part on a batch of obs, actions, rewards, new_obs, terminateds."""
+        """One gradient step of every part on a batch of obs, actions, rewards, new_obs, terminateds.
+
+        As RLlib's SAC learner does it: all four losses from one forward pass (the actor's through
+        the critics before they step), then every optimizer steps. And as the suite's learner
+        does it (OfficeSACTorchLearner.compute_gradients), one backward pass of their sum: each
+        loss reaches only its own optimizer's parameters.
+        """
         obs, act, rew, nxt, done = b["obs"], b["actions"], b["rewards"], b["new_obs"], b["terminateds"]
         alpha = self.log_alpha.exp().detach()
         if bool(done.all()):  # nothing bootstraps: the target is r alone (the suite skips them too)
@@ -67,26 +75,21 @@ class TorchSAC:
                 q_next = torch.min(self.q1_target(x_next), self.q2_target(x_next)).squeeze(-1)
                 target = rew + self.gamma * (1.0 - done) * (q_next - alpha * logp_next)
         x = torch.cat([obs, act], -1)
-        for q, opt in ((self.q1, self.opt_q1), (self.q2, self.opt_q2)):
-            loss = self.huber(q(x).squeeze(-1), target)
-            opt.zero_grad(set_to_none=True)
-            loss.backward()
-            opt.step()
+        critic_losses = [self.huber(q(x).squeeze(-1), target) for q in (self.q1, self.q2)]
         a_new, logp = self._sample(obs)
         x_new = torch.cat([obs, a_new], -1)
-        for p in (*self.q1.parameters(), *self.q2.parameters()):
+        for p in self._critic_params:
             p.requires_grad_(False)
         q_new = torch.min(self.q1(x_new), self.q2(x_new)).squeeze(-1)
-        for p in (*self.q1.parameters(), *self.q2.parameters()):
+        for p in self._critic_params:
             p.requires_grad_(True)
         actor_loss = (alpha * logp - q_new).mean()
-        self.opt_actor.zero_grad(set_to_none=True)
-        actor_loss.backward()
-        self.opt_actor.step()
         alpha_loss = -(self.log_alpha * (logp.detach() + self.target_entropy)).mean()
-        self.opt_alpha.zero_grad(set_to_none=True)
-        alpha_loss.backward()
-        self.opt_alpha.step()
+        for opt in self._optimizers:
+            opt.zero_grad(set_to_none=True)
+        (critic_losses[0] + critic_losses[1] + actor_loss + alpha_loss).backward()
+        for opt in self._optimizers:
+            opt.step()
         with torch.no_grad():
             for net, tgt in ((self.q1, self.q1_target), (self.q2, self.q2_target)):
                 for p, tp in zip(net.parameters(), tgt.parameters(), strict=True):
