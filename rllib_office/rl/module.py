@@ -7,10 +7,10 @@ loss and action distribution (a squashed Gaussian from its catalog) and swaps in
     pi:  obs            -> [hidden] x L (activation) -> 2 * action_dim   (mean, log std)
     q:   [obs, action]  -> [hidden] x L (activation) -> 1               (twin and targets alike)
 
-A batch whose every transition is terminated (the office's one-day episodes, always) skips
-the target networks' forward passes: the Bellman target is then r alone, exactly (see
-`_forward_train_continuous`), so the losses, the gradients and the random stream are the same
-bits as with them.
+A batch whose every transition is terminated (the office's one-day episodes, always) takes
+RLlib's forward pass on the current states alone, without the next states' policy and target
+networks: the Bellman target is then r alone, exactly (see `_forward_train_continuous`), so
+the losses, the gradients and the random stream are the same bits as with them.
 """
 
 from __future__ import annotations
