@@ -21,7 +21,7 @@ experiments:
   - config: best
     label: Offline-Reverse-DAgger SAC screened
     overrides: {online: {eval_days: 20}}
-  - config: offline_reverse_dagger_sac   # unscreened: what the screen does here (kept at 3 seeds: docs/offices.md)
+  - config: offline_reverse_dagger_sac   # unscreened: what the screen does here (docs/offices.md)
     label: Offline-Reverse-DAgger SAC
     overrides: {online: {real_days: 2000, eval_days: 20}}
   - {config: cmaes, label: CMA-ES, overrides: {blackbox: {real_days: 2000, eval_days: 20}}}
