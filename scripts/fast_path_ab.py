@@ -15,17 +15,12 @@ from __future__ import annotations
 
 import argparse
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import torch
 
 from rllib_office.data.generate import generate_dataset
-from rllib_office.orchestration.config.experiment import load_experiment
-from rllib_office.orchestration.training.algo_config import algorithm_config
-from rllib_office.paths import CONFIG_DIR
+from rllib_office.orchestration.bench.learner import Rate, offline_algo, online_algo
 from rllib_office.ray_setup import init_ray
 from rllib_office.rl.learner import OfficeSACTorchLearner
 from rllib_office.rl.module import SACMLPTorchRLModule
@@ -41,25 +36,6 @@ def _owner(flag: str) -> type:
     raise SystemExit(f"no fast-path flag {flag!r}; one of {names}")
 
 
-def _online() -> tuple[Any, Callable[[], int]]:
-    """online_sac after its replay warm-up; work done: real days (one update each)."""
-    exp = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml")
-    algo = algorithm_config(exp).build_algo()
-    while len(algo.day_log) < exp.online.learning_starts_days + 50:
-        algo.train()
-    return algo, lambda: len(algo.day_log)
-
-
-def _offline() -> tuple[Any, Callable[[], int]]:
-    """pretrain_sac on a fresh smoke dataset; work done: updates."""
-    data = str(generate_dataset("smoke", Path(tempfile.mkdtemp()) / "smoke", progress=False))
-    exp = load_experiment(CONFIG_DIR / "experiments" / "pretrain_sac.yaml", {"pretrain": {"dataset": data}})
-    algo = algorithm_config(exp).build_algo()
-    for _ in range(3):
-        algo.train()
-    return algo, lambda: algo.iteration * exp.pretrain.updates_per_iteration
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("flag")
@@ -70,22 +46,27 @@ def main() -> None:
     owner = _owner(args.flag)
     torch.set_num_threads(1)
     init_ray()
-    algo, done = _online() if args.mode == "online" else _offline()
-    work, seconds = {True: 0, False: 0}, {True: 0.0, False: 0.0}
-    try:
-        for r in range(args.rounds):
-            for on in (True, False) if r % 2 == 0 else (False, True):
-                setattr(owner, args.flag, on)
-                start, n0 = time.perf_counter(), done()
-                while time.perf_counter() - start < args.seconds:
-                    algo.train()
-                seconds[on] += time.perf_counter() - start
-                work[on] += done() - n0
-    finally:
-        algo.stop()
-    for on in (True, False):
-        rate = work[on] / seconds[on]
-        tail = f"{10_000 / rate:.1f} ms per iteration" if args.mode == "online" else f"{rate:.1f} updates/s"
+    with tempfile.TemporaryDirectory() as tmp:
+        if args.mode == "online":
+            _, algo, updates = online_algo()
+        else:
+            _, algo, updates = offline_algo(str(generate_dataset("smoke", Path(tmp) / "smoke", progress=False)))
+
+        def step(on: bool) -> None:
+            setattr(owner, args.flag, on)
+            algo.train()
+
+        try:
+            for _ in range(3):  # the first calls (lazy set-up) in neither window
+                algo.train()
+            rates = {on: Rate(lambda on=on: step(on), updates) for on in (True, False)}
+            for r in range(args.rounds):
+                for on in (True, False) if r % 2 == 0 else (False, True):
+                    rates[on].run(args.seconds)
+        finally:
+            algo.stop()
+    for on, rate in rates.items():
+        tail = f"{10_000 / rate.per_s:.1f} ms per iteration" if args.mode == "online" else f"{rate.per_s:.1f} updates/s"
         print(f"{owner.__name__}.{args.flag}={on}: {tail}")
 
 

@@ -59,6 +59,7 @@ class SACMLPTorchRLModule(DefaultSACTorchRLModule):
 
     @override(RLModule)
     def setup(self) -> None:
+        self._mode: bool | None = None  # the mode `train` last set (None: never set here)
         self.twin_q = self.model_config["twin_q"]
         hidden = list(self.model_config["fcnet_hiddens"])
         act = self.model_config["fcnet_activation"]
@@ -86,7 +87,7 @@ class SACMLPTorchRLModule(DefaultSACTorchRLModule):
         method (RLlib's forward passes call it, never a submodule's), so the last mode set here is
         every submodule's; and its layers (Linear, activations) compute the same in either mode.
         """
-        if self.__dict__.get("_mode") is not mode:
+        if self._mode is not mode:
             super().train(mode)
             self._mode = mode
         return self

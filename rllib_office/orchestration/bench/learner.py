@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -44,8 +46,8 @@ class LearnerBench:
         return {**asdict(self), "ratio": self.ratio, "offline_ratio": self.offline_ratio}
 
 
-class _Rate:
-    """Updates and seconds of one of the three, summed over the rounds."""
+class Rate:
+    """Updates and seconds of one timed loop, summed over the rounds it runs."""
 
     def __init__(self, step, count) -> None:
         self.step, self.count = step, count  # one unit of work; updates done so far
@@ -63,7 +65,7 @@ class _Rate:
         return self.updates / self.seconds
 
 
-def _torch_rate(exp: Experiment, obs_dim: int, act_dim: int) -> _Rate:
+def _torch_rate(exp: Experiment, obs_dim: int, act_dim: int) -> Rate:
     import torch
 
     from rllib_office.rl.torch_reference import TorchSAC
@@ -90,7 +92,32 @@ def _torch_rate(exp: Experiment, obs_dim: int, act_dim: int) -> _Rate:
         sac.update(batches[done[0] % len(batches)])
         done[0] += 1
 
-    return _Rate(step, lambda: done[0])
+    return Rate(step, lambda: done[0])
+
+
+def online_algo() -> tuple[Experiment, Any, Callable[[], float]]:
+    """online_sac's experiment and algorithm, trained until its replay holds the days learning
+    starts at (so every later iteration updates), and a count of its updates so far."""
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+
+    exp = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml")
+    algo = algorithm_config(exp).build_algo()
+    try:
+        while len(algo.local_replay_buffer) < exp.online.learning_starts_days:
+            algo.train()
+    except BaseException:
+        algo.stop()
+        raise
+    return exp, algo, lambda: len(algo.day_log) * exp.online.updates_per_day
+
+
+def offline_algo(dataset: str) -> tuple[Experiment, Any, Callable[[], float]]:
+    """pretrain_sac's experiment and algorithm on `dataset`, and a count of its updates so far."""
+    from rllib_office.orchestration.training.algo_config import algorithm_config
+
+    exp = load_experiment(CONFIG_DIR / "experiments" / "pretrain_sac.yaml", {"pretrain": {"dataset": dataset}})
+    algo = algorithm_config(exp).build_algo()
+    return exp, algo, lambda: algo.iteration * exp.pretrain.updates_per_iteration
 
 
 def bench_learner(seconds: float = 20.0, dataset: str | None = None, rounds: int = 4) -> LearnerBench:
@@ -98,27 +125,19 @@ def bench_learner(seconds: float = 20.0, dataset: str | None = None, rounds: int
     import torch
 
     from rllib_office.data.generate import generate_dataset
-    from rllib_office.orchestration.training.algo_config import algorithm_config
     from rllib_office.ray_setup import init_ray
 
     init_ray()
-    online = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml")
-    online = online.model_copy(update={"online": online.online.model_copy(update={"learning_starts_days": 256})})
-    per_day = online.online.updates_per_day
     algos = []
     with tempfile.TemporaryDirectory() as tmp:
         try:
-            algo = algorithm_config(online).build_algo()
+            online, algo, updates = online_algo()
             algos.append(algo)
-            while len(algo.local_replay_buffer) < online.online.learning_starts_days:
-                algo.train()
-            rates = [_Rate(algo.train, lambda a=algo: len(a.day_log) * per_day)]
+            rates = [Rate(algo.train, updates)]
             data = dataset or str(generate_dataset("smoke", Path(tmp) / "smoke", progress=False))
-            pre = load_experiment(CONFIG_DIR / "experiments" / "pretrain_sac.yaml", {"pretrain": {"dataset": data}})
-            off = algorithm_config(pre).build_algo()
+            _, off, off_updates = offline_algo(data)
             algos.append(off)
-            per_iter = pre.pretrain.updates_per_iteration
-            rates.append(_Rate(off.train, lambda a=off: a.iteration * per_iter))
+            rates.append(Rate(off.train, off_updates))
             rates.append(_torch_rate(online, 10, 10))
             for rate in rates:  # warm-up: the first calls of each
                 for _ in range(3):
