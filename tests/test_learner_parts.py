@@ -181,3 +181,20 @@ def test_the_actor_waits_for_actor_starts_days_while_the_critics_learn(ray_sessi
         assert moved(q1, q2) and moved(pi1, pi2)
     finally:
         algo.stop()
+
+
+def test_the_learners_results_carry_the_td_errors_mean_not_their_series(ray_session):
+    """RLlib's SAC loss logs every transition's TD error for a prioritized replay; the suite's is
+    uniform, and the series made each iteration's result (and result.json) ten times larger."""
+    exp = _experiment()
+    algo = algorithm_config(exp).build_algo()
+    try:
+        results = algo.learner_group.update(
+            batch=_multi_day_batch(exp, 4 * 32), minibatch_size=32, num_epochs=1, shuffle_batch_per_epoch=False
+        )
+    finally:
+        algo.stop()
+    module = (results[0] if isinstance(results, list) else results)[DEFAULT_MODULE_ID]
+    assert "td_error" not in module
+    mean = module["td_error_mean"]
+    assert math.isfinite(float(mean.peek() if hasattr(mean, "peek") else mean))

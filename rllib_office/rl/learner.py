@@ -22,7 +22,7 @@ from ray.rllib.core import ALL_MODULES
 from ray.rllib.core.learner.learner import Learner
 from ray.rllib.core.rl_module.apis import TargetNetworkAPI
 from ray.rllib.utils.annotations import override
-from ray.rllib.utils.metrics import NUM_ENV_STEPS_SAMPLED_LIFETIME
+from ray.rllib.utils.metrics import NUM_ENV_STEPS_SAMPLED_LIFETIME, TD_ERROR_KEY
 
 LOG_ALPHA = "log_alpha"  # key of the temperature in the learner's state
 POLICY_OPTIMIZER = "policy"  # SACTorchLearner's name of the actor's optimizer
@@ -160,3 +160,10 @@ class OfficeSACTorchLearner(SACTorchLearner):
     def after_gradient_based_update(self, *, timesteps: dict[str, Any]) -> None:
         # Learner's own bookkeeping (lr schedules), without DQN's once-per-call target update.
         Learner.after_gradient_based_update(self, timesteps=timesteps)
+        # RLlib's SAC loss logs every transition's TD error as a series, for a prioritized replay
+        # to read back; the suite's replay is uniform and nothing reads it, but the series rode
+        # in every iteration's result to Tune: 2,560 floats a result online, 25,600 pretraining
+        # (55 KB and 550 KB of result.json, with Tune's driver and the trial idle while it is
+        # encoded). Dropped before the update's reduce; its mean (`td_error_mean`) stays.
+        for module_id in self.module.keys():
+            self.metrics.delete(module_id, TD_ERROR_KEY, key_error=False)
