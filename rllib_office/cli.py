@@ -196,12 +196,13 @@ def bench_learner_cmd(
     seconds: float = typer.Option(20.0, min=1.0, help="Timed seconds per measurement."),
     dataset: str | None = typer.Option(None, help="Dataset folder for the offline rate (default: a smoke one)."),
     rounds: int = typer.Option(4, min=1, help="Rounds the seconds are split into, the three interleaved."),
+    threads: int | None = typer.Option(None, min=1, help="torch threads of all three (default: a Tune trial's)."),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """RLlib SAC updates/s (online and offline) against a plain-torch SAC update, same networks."""
     from rllib_office.orchestration.bench.learner import bench_learner
 
-    r = bench_learner(seconds, dataset, rounds)
+    r = bench_learner(seconds, dataset, rounds, threads)
     if as_json:
         typer.echo(json.dumps(r.as_dict()))
         return

@@ -8,7 +8,9 @@ All in one process, on the same networks (the experiment's `sac` block) and batc
 
 The three are interleaved: `rounds` rounds, each timing online, offline and torch for
 `seconds / rounds` apiece, so a machine that others share slows all three alike; each rate is
-its updates over its time summed over the rounds.
+its updates over its time summed over the rounds. All three run at the torch threads of a Tune
+trial by default (where the suite's learner runs; `bench protocol` compares at the same count):
+at more threads the reference's matrix products speed up and the framework's work does not.
 """
 
 from __future__ import annotations
@@ -120,14 +122,31 @@ def offline_algo(dataset: str) -> tuple[Experiment, Any, Callable[[], float]]:
     return exp, algo, lambda: algo.iteration * exp.pretrain.updates_per_iteration
 
 
-def bench_learner(seconds: float = 20.0, dataset: str | None = None, rounds: int = 4) -> LearnerBench:
-    """Measure the three rates, interleaved; `dataset` is a dataset folder (default: a fresh smoke one)."""
+def bench_learner(
+    seconds: float = 20.0, dataset: str | None = None, rounds: int = 4, threads: int | None = None
+) -> LearnerBench:
+    """Measure the three rates, interleaved; `dataset` is a dataset folder (default: a fresh smoke
+    one). All three run at `threads` torch threads; by default a Tune trial's (Ray's one-CPU
+    worker: 1), where the suite's learner runs, as `bench protocol` measures."""
     import torch
 
-    from rllib_office.data.generate import generate_dataset
+    from rllib_office.orchestration.bench.protocol import torch_threads_of_a_trial
     from rllib_office.ray_setup import init_ray
 
     init_ray()
+    before = torch.get_num_threads()
+    torch.set_num_threads(threads or torch_threads_of_a_trial())
+    try:
+        return _bench(seconds, dataset, rounds)
+    finally:
+        torch.set_num_threads(before)
+
+
+def _bench(seconds: float, dataset: str | None, rounds: int) -> LearnerBench:
+    import torch
+
+    from rllib_office.data.generate import generate_dataset
+
     algos = []
     with tempfile.TemporaryDirectory() as tmp:
         try:

@@ -186,7 +186,7 @@ class _TrialCPU(threading.Thread):
         return sum(self.seen.values()) if self.seen else float("nan")
 
 
-def _torch_threads_of_a_trial() -> int:
+def torch_threads_of_a_trial() -> int:
     """torch's threads in a one-CPU Ray worker (Ray sets OMP_NUM_THREADS to its CPUs)."""
     import ray
 
@@ -214,7 +214,7 @@ def bench_protocol(
     short = o.learning_starts_days + (real_days - o.learning_starts_days) // 2
     short = experiment(-(-short // o.days_per_iteration) * o.days_per_iteration)
     init_ray(num_cpus=num_cpus)
-    threads = _torch_threads_of_a_trial()
+    threads = torch_threads_of_a_trial()
     runs: dict[str, list[tuple[float, float]]] = {"suite": [], "torch": [], "suite_short": [], "torch_short": []}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(rounds):
