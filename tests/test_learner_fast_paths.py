@@ -3,10 +3,11 @@
 With one-day episodes every transition is terminated, so SAC's Bellman target is the reward
 alone; `SACMLPTorchRLModule` then skips the target networks' (and the next state's policy)
 forward passes, `OfficeSACTorchLearner.compute_gradients` takes one backward pass of the summed
-losses, and its `apply_gradients` checks all gradients at once. Two learners from the same seed,
-one with the fast paths and one with RLlib's (targets run, a backward pass per optimizer, its own
-`apply_gradients`), must produce the same losses, the same parameters and the same random
-stream, update after update.
+losses, its `apply_gradients` checks all gradients at once, and RLlib's loss logs its stats once
+per update. Two learners from the same seed, one with the fast paths and one with RLlib's
+(targets run, a backward pass per optimizer, its own `apply_gradients`, stats per minibatch),
+must produce the same logged stats, the same parameters and the same random stream, update
+after update.
 """
 
 from __future__ import annotations
@@ -44,6 +45,7 @@ def _learner(monkeypatch, fast: bool):
     """A fresh learner of the online experiment (batch 64), seeded; `fast` False: RLlib's paths."""
     monkeypatch.setattr(SACMLPTorchRLModule, "skip_terminal_targets", fast)
     monkeypatch.setattr(OfficeSACTorchLearner, "single_backward", fast)
+    monkeypatch.setattr(OfficeSACTorchLearner, "latest_loss_stats", fast)
     step = OfficeSACTorchLearner.__dict__["apply_gradients"] if fast else SACTorchLearner.apply_gradients
     monkeypatch.setattr(OfficeSACTorchLearner, "apply_gradients", step)
     exp = load_experiment(CONFIG_DIR / "experiments" / "online_sac.yaml", {"sac": {"batch_size": 64}})
@@ -54,7 +56,7 @@ def _learner(monkeypatch, fast: bool):
 
 
 def _train(fast: bool, terminated: np.ndarray, monkeypatch) -> tuple[list[dict], dict, torch.Tensor, list[int]]:
-    """Losses of 2 updates of 2 minibatches each, the final weights, the generator's state and
+    """Logged stats of 2 updates of 2 minibatches each, the final weights, the generator's state and
     the rows each target-network pass saw."""
     rows: list[int] = []
 
@@ -69,7 +71,9 @@ def _train(fast: bool, terminated: np.ndarray, monkeypatch) -> tuple[list[dict],
     for _ in range(2):
         batch = learner_batch(_columns(rng, 128, terminated))
         out = learner.update(batch=batch, minibatch_size=64, num_epochs=1, shuffle_batch_per_epoch=False)
-        losses.append({k: float(out[DEFAULT_MODULE_ID][k].peek()) for k in LOSSES})
+        stats = {k: v.peek() for k, v in out[DEFAULT_MODULE_ID].items()}
+        assert set(LOSSES) <= set(stats)
+        losses.append({k: float(v) for k, v in stats.items()})  # every logged stat
     weights = {k: v.detach().clone() for k, v in learner.module[DEFAULT_MODULE_ID].state_dict().items()}
     return losses, weights, torch.random.get_rng_state(), rows
 
@@ -81,7 +85,7 @@ def test_fast_paths_change_no_bit(all_terminated, monkeypatch):
         terminated[5] = False
     with_skip = _train(True, terminated, monkeypatch)
     without = _train(False, terminated, monkeypatch)
-    assert with_skip[0] == without[0]  # every loss, exactly
+    assert with_skip[0] == without[0]  # every loss and stat, exactly
     assert with_skip[0][0] != with_skip[0][1]  # the updates did change something
     assert with_skip[1].keys() == without[1].keys()
     for name, value in with_skip[1].items():

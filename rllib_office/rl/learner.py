@@ -28,11 +28,57 @@ LOG_ALPHA = "log_alpha"  # key of the temperature in the learner's state
 POLICY_OPTIMIZER = "policy"  # SACTorchLearner's name of the actor's optimizer
 
 
+class _LatestLossStats:
+    """What RLlib's SAC loss logs, held back: the learner's MetricsLogger while the loss runs.
+
+    The loss logs a dozen values per minibatch with `window=1`, so each reduce keeps only the
+    last minibatch's, and logging them for every minibatch cost about 5% of an update in the
+    MetricsLogger's own Python. This keeps the latest call per key and hands it to the logger
+    once per update (`flush`): the same values reach the same Stats. It drops the TD-error
+    series, which feeds a prioritized replay the suite does not have. Any other call passes
+    through to the logger.
+    """
+
+    def __init__(self, metrics: Any) -> None:
+        self.metrics = metrics
+        self.latest: dict[tuple[str, Any], tuple[Any, dict[str, Any]]] = {}
+
+    def log_value(self, key: Any, value: Any, **kwargs: Any) -> None:
+        if kwargs.get("reduce") == "item_series" and _last(key) == TD_ERROR_KEY:
+            return
+        if kwargs.get("window") != 1:
+            return self.metrics.log_value(key, value, **kwargs)
+        self.latest["value", key] = (value, kwargs)
+
+    def log_dict(self, values: dict[str, Any], *, key: Any = (), **kwargs: Any) -> None:
+        if kwargs.get("window") != 1:
+            return self.metrics.log_dict(values, key=key, **kwargs)
+        self.latest["dict", key] = (values, kwargs)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.metrics, name)
+
+    def flush(self) -> None:
+        """Log the held-back calls, in the order they were first made."""
+        for (kind, key), (value, kwargs) in self.latest.items():
+            if kind == "dict":
+                self.metrics.log_dict(value, key=key, **kwargs)
+            else:
+                self.metrics.log_value(key, value, **kwargs)
+        self.latest.clear()
+
+
+def _last(key: Any) -> Any:
+    return key[-1] if isinstance(key, tuple) else key
+
+
 class OfficeSACTorchLearner(SACTorchLearner):
     """SACTorchLearner whose target networks follow every gradient step."""
 
     # False: RLlib's backward pass per optimizer (the test of the single pass compares both ways).
     single_backward: bool = True
+    # False: RLlib's loss logs its stats for every minibatch (the fast-path test compares both).
+    latest_loss_stats: bool = True
 
     @override(SACTorchLearner)
     def build(self) -> None:
@@ -56,6 +102,18 @@ class OfficeSACTorchLearner(SACTorchLearner):
             for pid in self.filter_param_dict_for_optimizer(self._params, optim)
         }
         self._actor_frozen = False
+        self._loss_stats = _LatestLossStats(self.metrics)
+
+    @override(SACTorchLearner)
+    def compute_loss_for_module(self, **kwargs: Any) -> Any:
+        """RLlib's SAC loss, its logged stats held back until the update's end (`_LatestLossStats`)."""
+        if not self.latest_loss_stats:
+            return super().compute_loss_for_module(**kwargs)
+        metrics, self.metrics = self.metrics, self._loss_stats
+        try:
+            return super().compute_loss_for_module(**kwargs)
+        finally:
+            self.metrics = metrics
 
     @override(SACTorchLearner)
     def update(self, *args: Any, timesteps: dict[str, Any] | None = None, **kwargs: Any) -> Any:
@@ -160,10 +218,12 @@ class OfficeSACTorchLearner(SACTorchLearner):
     def after_gradient_based_update(self, *, timesteps: dict[str, Any]) -> None:
         # Learner's own bookkeeping (lr schedules), without DQN's once-per-call target update.
         Learner.after_gradient_based_update(self, timesteps=timesteps)
+        self._loss_stats.flush()  # before the update's reduce
         # RLlib's SAC loss logs every transition's TD error as a series, for a prioritized replay
         # to read back; the suite's replay is uniform and nothing reads it, but the series rode
         # in every iteration's result to Tune: 2,560 floats a result online, 25,600 pretraining
         # (55 KB and 550 KB of result.json, with Tune's driver and the trial idle while it is
-        # encoded). Dropped before the update's reduce; its mean (`td_error_mean`) stays.
+        # encoded). Never logged with the held-back stats; dropped here otherwise. Its mean
+        # (`td_error_mean`) stays.
         for module_id in self.module.keys():
             self.metrics.delete(module_id, TD_ERROR_KEY, key_error=False)
