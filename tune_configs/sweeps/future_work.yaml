@@ -17,7 +17,7 @@ experiments:
     overrides: {name: reverse_dagger_sac_screened, online: {real_days: 2000}, ensemble: {screen_candidates: 8}}
   - {config: offline_reverse_dagger_sac, label: Offline-Reverse-DAgger SAC, overrides: {online: {real_days: 2000}}}
   - {config: best, label: Offline-Reverse-DAgger SAC screened}
-  - config: offline_reverse_dagger_sac   # the disagreement filter (kept at 3 seeds: docs/results.md)
+  - config: offline_reverse_dagger_sac   # the disagreement filter (off by default; docs/results.md)
     label: Offline-Reverse-DAgger SAC filtered
     overrides: {name: offline_reverse_dagger_sac_filtered, online: {real_days: 2000}, ensemble: {max_disagreement_usd: 5.0}}
   - {config: cmaes, label: CMA-ES, overrides: {blackbox: {real_days: 2000}}}
