@@ -176,6 +176,7 @@ def train(
     ),
     set_: list[str] = typer.Option([], "--set", help="Override a field: --set online.real_days=400"),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
+    tensorboard: bool = typer.Option(False, "--tensorboard", help="Also write TensorBoard event files (slower)."),
 ) -> None:
     """Run one experiment (a Ray Tune run of one trial) and write its tables and summary."""
     from rllib_office.config_files import parse_sets
@@ -184,7 +185,7 @@ def train(
 
     num_cpus = checked_cpus(num_cpus)
     exp = load_experiment(config, parse_sets(set_))
-    summary = run_experiment(exp, out, num_cpus=num_cpus)
+    summary = run_experiment(exp, out, num_cpus=num_cpus, tensorboard=tensorboard)
     keys = ("real_days", "simulated_days", "data_cost_days", "final_usd_per_year", "eval_final_usd_per_year")
     typer.echo(json.dumps({k: summary.get(k) for k in keys}))
     typer.echo(f"tables and summary in {out}")
@@ -303,6 +304,7 @@ def sweep(
     resume: bool = typer.Option(False, "--resume", help="Continue an interrupted sweep in --out."),
     set_: list[str] = typer.Option([], "--set", help="Override a sweep field: --set grid.seed=[0,1]"),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all; none on a cluster)."),
+    tensorboard: bool = typer.Option(False, "--tensorboard", help="Also write TensorBoard event files (slower)."),
 ) -> None:
     """A Ray Tune experiment of many trials (experiments x grid x seeds); tables per trial."""
     from rllib_office.config_files import parse_sets
@@ -314,7 +316,7 @@ def sweep(
     resolved = load_sweep(config, parse_sets(set_))
     out = out or str(Path("results/sweeps") / resolved.sweep.name)
     try:
-        trials = run_sweep(resolved, out, resume=resume, num_cpus=num_cpus)
+        trials = run_sweep(resolved, out, resume=resume, num_cpus=num_cpus, tensorboard=tensorboard)
     except SweepIncomplete as exc:
         typer.echo(f"rllib-office: sweep incomplete: {exc}", err=True)
         raise typer.Exit(1) from None

@@ -116,6 +116,9 @@ def test_smoke_sweep_runs_two_trials_with_their_tables(smoke_sweep):
         assert t["node_id"] and (summary["simulated_days"] > 0) == (t["label"] == "Offline-Online SAC")
     # Tune's own reader sees one experiment with both trials.
     assert len(ExperimentAnalysis(str(smoke_sweep)).trials) == 2
+    # Its result files, and no TensorBoard events unless asked (rllib_office.orchestration.training.loggers).
+    assert len(list(smoke_sweep.rglob("result.json"))) >= 2
+    assert not list(smoke_sweep.rglob("events.out.tfevents*"))
 
 
 def test_report_of_the_smoke_sweep_equals_the_runs_tables(smoke_sweep):

@@ -69,6 +69,18 @@ def test_online_smoke_writes_tables_and_summary(ray_session, tmp_path):
     out = env.office.evaluate(np.asarray(row["points"])[None])
     assert row["cost_usd"] == pytest.approx(out.cost_usd[0]) and row["reward"] == pytest.approx(out.reward[0])
     assert json.loads((tmp_path / "run" / "summary.json").read_text())["real_days"] == exp.online.real_days
+    # Tune's result files, and no TensorBoard events unless asked (docs/speed.md: they cost wall time).
+    assert [f.name for f in (tmp_path / "run").rglob("result.json")] == ["result.json"]
+    assert len(list((tmp_path / "run").rglob("progress.csv"))) == 1
+    assert not list((tmp_path / "run").rglob("events.out.tfevents*"))
+
+
+def test_tensorboard_events_are_written_when_asked(ray_session, tmp_path):
+    exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml")
+    run_experiment(exp, tmp_path / "run", progress=False, tensorboard=True)
+    (events,) = (tmp_path / "run").rglob("events.out.tfevents*")
+    assert events.stat().st_size > 0
+    assert len(list((tmp_path / "run").rglob("result.json"))) == 1
 
 
 def test_pretrain_smoke_counts_simulated_days_and_keeps_checkpoints(pretrained):

@@ -33,7 +33,9 @@ class SweepIncomplete(RunIncomplete):
     """Some trials errored or were interrupted (Ctrl-C): `--resume` continues them."""
 
 
-def _pretrain_checkpoints(resolved: ResolvedSweep, out: Location, num_cpus: int | None) -> tuple[dict[str, str], str]:
+def _pretrain_checkpoints(
+    resolved: ResolvedSweep, out: Location, num_cpus: int | None, tensorboard: bool = False
+) -> tuple[dict[str, str], str]:
     """Train (or reuse) the pretraining; returns {checkpoint name: where it is} (a path, or a URI
     any node can read) and the final one's name."""
     from rllib_office.orchestration.config.experiment import Experiment
@@ -43,7 +45,7 @@ def _pretrain_checkpoints(resolved: ResolvedSweep, out: Location, num_cpus: int 
     p = resolved.sweep.pretrain
     run = p.run if p.run else out.child("pretrain").ref
     if not exists(f"{run}/{SUMMARY}"):
-        run_experiment(Experiment.model_validate(resolved.pretrain), run, num_cpus=num_cpus)
+        run_experiment(Experiment.model_validate(resolved.pretrain), run, num_cpus=num_cpus, tensorboard=tensorboard)
     summary = json.loads(local_copy(f"{run}/{SUMMARY}").read_text())
     final_checkpoint_ref(run)  # it is there (or one line names what is missing); nothing copied
     final = summary["checkpoint"]
@@ -139,12 +141,14 @@ def run_sweep(
     resume: bool = False,
     num_cpus: int | None = None,
     progress: bool = True,
+    tensorboard: bool = False,
 ) -> list[dict[str, Any]]:
     """Run (or resume) the sweep into `out`, a folder or a storage URI; returns the trials'
-    index (trials.json)."""
+    index (trials.json). `tensorboard`: the trials also write TensorBoard's event files."""
     from ray import tune
 
     from rllib_office.control.tables import REAL_DAYS
+    from rllib_office.orchestration.training.loggers import tune_loggers
     from rllib_office.orchestration.training.train import progress_callback
     from rllib_office.orchestration.training.trial import SweepConstants, SweepTrial
     from rllib_office.orchestration.training.tune_files import repair_torn_lines
@@ -165,14 +169,18 @@ def run_sweep(
     loc.local.mkdir(parents=True, exist_ok=True)
     init_ray(num_cpus=num_cpus)
     make_missing_datasets(resolved, progress)
-    checkpoints, final = ({}, None) if resolved.sweep.pretrain is None else _pretrain_checkpoints(resolved, loc, None)
+    checkpoints, final = {}, None
+    if resolved.sweep.pretrain is not None:
+        checkpoints, final = _pretrain_checkpoints(resolved, loc, None, tensorboard)
     constants = SweepConstants(resolved=resolved, checkpoints=checkpoints, final_checkpoint=final)
     saved.write_text(json.dumps(constants.model_dump(mode="json"), indent=2))
 
     plain = constants.model_dump(mode="json")
     trainable = tune.with_resources(tune.with_parameters(SweepTrial, constants=plain), _trial_resources(plain))
     label = f"sweep {resolved.sweep.name} ({resolved.trials} trials, real days)"
-    callbacks = [progress_callback(resolved.real_days, "day", REAL_DAYS, label)] if progress else []
+    callbacks = tune_loggers(tensorboard)
+    if progress:
+        callbacks.append(progress_callback(resolved.real_days, "day", REAL_DAYS, label))
     try:
         if tune.Tuner.can_restore(loc.tune_path):
             if loc.uri is None:

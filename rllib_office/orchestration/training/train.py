@@ -110,11 +110,15 @@ def progress_callback(total: int, unit: str, key: str, desc: str):
     return ProgressCallback()
 
 
-def run_experiment(exp: Experiment, out: str | Path, *, num_cpus: int | None = None, progress: bool = True) -> dict:
+def run_experiment(
+    exp: Experiment, out: str | Path, *, num_cpus: int | None = None, progress: bool = True, tensorboard: bool = False
+) -> dict:
     """Train one experiment into `out`, a folder or a storage URI (resuming an interrupted run
-    there); returns the summary."""
+    there); returns the summary. `tensorboard`: also write TensorBoard's event files (a new
+    run's choice; a resumed one keeps its first start's loggers)."""
     from ray import tune
 
+    from rllib_office.orchestration.training.loggers import tune_loggers
     from rllib_office.orchestration.training.trial import TrainTrial, trial_resources
     from rllib_office.orchestration.training.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
@@ -140,13 +144,16 @@ def run_experiment(exp: Experiment, out: str | Path, *, num_cpus: int | None = N
 
     init_ray(num_cpus=num_cpus)
     storage = loc.child("tune")
+    callbacks = tune_loggers(tensorboard)
+    if progress:
+        callbacks.append(progress_callback(total, unit, key, _bar_label(exp)))
     run_config = tune.RunConfig(
         name=exp.name,
         storage_path=storage.tune_path,
         checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=checkpoints_to_keep(exp)),
         failure_config=tune.FailureConfig(max_failures=0),
         verbose=0,
-        callbacks=[progress_callback(total, unit, key, _bar_label(exp))] if progress else [],
+        callbacks=callbacks,
     )
     start = time.time()
     path = storage.child(exp.name)
