@@ -32,8 +32,8 @@ class _LatestLossStats:
     """What RLlib's SAC loss logs, held back: the learner's MetricsLogger while the loss runs.
 
     The loss logs a dozen values per minibatch with `window=1`, so each reduce keeps only the
-    last minibatch's, and logging them for every minibatch cost about 5% of an update in the
-    MetricsLogger's own Python. This keeps the latest call per key and hands it to the logger
+    last minibatch's, and logging them for every minibatch cost about 2% of an update in the
+    MetricsLogger's own Python (docs/speed.md). This keeps the latest call per key and hands it to the logger
     once per update (`flush`): the same values reach the same Stats. It drops the TD-error
     series, which feeds a prioritized replay the suite does not have. Any other call passes
     through to the logger.
@@ -110,6 +110,7 @@ class OfficeSACTorchLearner(SACTorchLearner):
         if not self.latest_loss_stats:
             return super().compute_loss_for_module(**kwargs)
         metrics, self.metrics = self.metrics, self._loss_stats
+        self._loss_stats.metrics = metrics  # the learner's logger of now, should RLlib replace it
         try:
             return super().compute_loss_for_module(**kwargs)
         finally:

@@ -5,8 +5,9 @@ Tune adds a CSV, a JSON and a TensorBoard logger to every run unless one of that
 result.json and progress.csv are what the suite reads (`tune_files`), so those stay Tune's. Its
 TensorBoard logger turns every scalar of every result into a protobuf event in the driver while
 the trial waits for its next call: `train online_sac --set online.real_days=3000` took 54-61 s
-of wall time with it and 47-48 s without (docs/speed.md). A run started before the suite chose
-its loggers keeps Tune's three when it resumes: Tune stores them with the run.
+of wall time with it and 47-48 s without (a sweep's A/B was within noise: docs/speed.md).
+A run started before the suite chose its loggers keeps Tune's three when it resumes: Tune
+stores them with the run.
 """
 
 from __future__ import annotations
