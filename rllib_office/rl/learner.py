@@ -33,10 +33,9 @@ class _LatestLossStats:
 
     The loss logs a dozen values per minibatch with `window=1`, so each reduce keeps only the
     last minibatch's, and logging them for every minibatch cost about 2% of an update in the
-    MetricsLogger's own Python (docs/speed.md). This keeps the latest call per key and hands it to the logger
-    once per update (`flush`): the same values reach the same Stats. It drops the TD-error
-    series, which feeds a prioritized replay the suite does not have. Any other call passes
-    through to the logger.
+    MetricsLogger's own Python (docs/speed.md). This keeps the latest call per key and hands it
+    to the logger once per update (`flush`): the same values reach the same Stats. Any other
+    call passes through to the logger.
     """
 
     def __init__(self, metrics: Any) -> None:
@@ -44,8 +43,6 @@ class _LatestLossStats:
         self.latest: dict[tuple[str, Any], tuple[Any, dict[str, Any]]] = {}
 
     def log_value(self, key: Any, value: Any, **kwargs: Any) -> None:
-        if kwargs.get("reduce") == "item_series" and _last(key) == TD_ERROR_KEY:
-            return
         if kwargs.get("window") != 1:
             return self.metrics.log_value(key, value, **kwargs)
         self.latest["value", key] = (value, kwargs)
@@ -66,10 +63,6 @@ class _LatestLossStats:
             else:
                 self.metrics.log_value(key, value, **kwargs)
         self.latest.clear()
-
-
-def _last(key: Any) -> Any:
-    return key[-1] if isinstance(key, tuple) else key
 
 
 class OfficeSACTorchLearner(SACTorchLearner):
@@ -219,12 +212,11 @@ class OfficeSACTorchLearner(SACTorchLearner):
     def after_gradient_based_update(self, *, timesteps: dict[str, Any]) -> None:
         # Learner's own bookkeeping (lr schedules), without DQN's once-per-call target update.
         Learner.after_gradient_based_update(self, timesteps=timesteps)
-        self._loss_stats.flush()  # before the update's reduce
+        self._loss_stats.flush()  # the held-back loss stats, before the update's reduce
         # RLlib's SAC loss logs every transition's TD error as a series, for a prioritized replay
         # to read back; the suite's replay is uniform and nothing reads it, but the series rode
         # in every iteration's result to Tune: 2,560 floats a result online, 25,600 pretraining
         # (55 KB and 550 KB of result.json, with Tune's driver and the trial idle while it is
-        # encoded). Never logged with the held-back stats; dropped here otherwise. Its mean
-        # (`td_error_mean`) stays.
+        # encoded). Dropped here, before the update's reduce; its mean (`td_error_mean`) stays.
         for module_id in self.module.keys():
             self.metrics.delete(module_id, TD_ERROR_KEY, key_error=False)
