@@ -128,18 +128,12 @@ def bench_learner(
     """Measure the three rates, interleaved; `dataset` is a dataset folder (default: a fresh smoke
     one). All three run at `threads` torch threads; by default a Tune trial's (Ray's one-CPU
     worker: 1), where the suite's learner runs, as `bench protocol` measures."""
-    import torch
-
-    from rllib_office.orchestration.bench.protocol import torch_threads_of_a_trial
+    from rllib_office.orchestration.bench.protocol import torch_threads, torch_threads_of_a_trial
     from rllib_office.ray_setup import init_ray
 
     init_ray()
-    before = torch.get_num_threads()
-    torch.set_num_threads(threads or torch_threads_of_a_trial())
-    try:
+    with torch_threads(threads or torch_threads_of_a_trial()):
         return _bench(seconds, dataset, rounds)
-    finally:
-        torch.set_num_threads(before)
 
 
 def _bench(seconds: float, dataset: str | None, rounds: int) -> LearnerBench:

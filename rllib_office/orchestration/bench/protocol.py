@@ -23,6 +23,8 @@ import os
 import tempfile
 import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -69,19 +71,26 @@ def _suite_run(exp: Experiment, out: Path) -> tuple[float, float]:
     return float(summary["wall_time_s"]), cpu.seconds()
 
 
-def _torch_run(exp: Experiment, threads: int) -> tuple[float, float]:
-    """Wall and CPU seconds of the plain-torch loop of `exp`, at `threads` torch threads."""
+@contextmanager
+def torch_threads(threads: int) -> Iterator[None]:
+    """torch at `threads` threads inside the block, as many as before after it."""
     import torch
 
     before = torch.get_num_threads()
     torch.set_num_threads(threads)
     try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
+def _torch_run(exp: Experiment, threads: int) -> tuple[float, float]:
+    """Wall and CPU seconds of the plain-torch loop of `exp`, at `threads` torch threads."""
+    with torch_threads(threads):
         clock = time.thread_time if threads == 1 else time.process_time  # torch's work, on this thread
         cpu0 = clock()
         seconds, _, _ = torch_protocol(exp, seed=exp.seed)
         return seconds, clock() - cpu0
-    finally:
-        torch.set_num_threads(before)
 
 
 def torch_protocol(exp: Experiment, seed: int = 0) -> tuple[float, int, int]:
