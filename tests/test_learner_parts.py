@@ -194,7 +194,7 @@ def test_the_learners_results_carry_the_td_errors_mean_not_their_series(ray_sess
         )
     finally:
         algo.stop()
-    module = (results[0] if isinstance(results, list) else results)[DEFAULT_MODULE_ID]
+    (learner_results,) = results  # one per learner: the local one
+    module = learner_results[DEFAULT_MODULE_ID]
     assert "td_error" not in module
-    mean = module["td_error_mean"]
-    assert math.isfinite(float(mean.peek() if hasattr(mean, "peek") else mean))
+    assert math.isfinite(float(module["td_error_mean"].peek()))
