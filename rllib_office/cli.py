@@ -370,6 +370,20 @@ def export(
     typer.echo(f"{len(trials)} trials' tables in {dest}; rllib-office report {dest} regenerates the report")
 
 
+@app.command("export-weights")
+@user_errors
+def export_weights(
+    run: Path = typer.Argument(..., help="A finished pretraining run folder (rllib-office train ... --out RUN)."),
+    out: Path = typer.Argument(..., help="The bundle folder to write (module.safetensors, bundle.json)."),
+) -> None:
+    """A pretraining's weights as a bundle an experiment's `init_from` takes: safetensors (no
+    pickled code), its sha256 and what made it beside, checked on every load."""
+    from rllib_office.orchestration.training.pretrained import export_pretraining
+
+    meta = export_pretraining(run, out)
+    typer.echo(f"wrote {out} (sha256 {meta['sha256'][:12]}...): fine-tune it with --set init_from={out}")
+
+
 @app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
 @user_errors
 def submit(

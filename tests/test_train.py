@@ -374,3 +374,41 @@ def test_bad_config_on_the_command_line_exits_2_without_starting_ray(tmp_path):
     assert "sac.batch_size" in out.stderr and out.stderr.strip().count("\n") == 0
     assert not (tmp_path / "r").exists()  # nothing was started, nothing written
     assert time.time() - t < 60
+
+
+def test_a_pretrained_bundle_starts_the_same_fine_tuning_as_its_checkpoint(pretrained, tmp_path):
+    """The weights kept as safetensors (rllib_office.pretrained.bundle) are the checkpoint's: the
+    same fine-tuning from either deploys the same days; a changed byte is refused in one line,
+    before Ray, naming the field and the command that makes the bundle again."""
+    from safetensors.numpy import load_file
+
+    from rllib_office.orchestration.training.pretrained import export_pretraining
+    from rllib_office.pretrained.bundle import WEIGHTS_FILE
+    from rllib_office.rl.initial_weights import checkpoint_weights
+
+    pre_dir, pre = pretrained
+    bundle = tmp_path / "bundle"
+    meta = export_pretraining(pre_dir, bundle)
+    weights, log_alpha = checkpoint_weights(pre["checkpoint"])
+    kept = load_file(str(bundle / WEIGHTS_FILE))
+    assert log_alpha and kept[f"log_alpha/{next(iter(log_alpha))}"][0] == pytest.approx(next(iter(log_alpha.values())))
+    assert all(np.array_equal(kept[f"{mid}/{k}"], v) for mid, p in weights.items() for k, v in p.items())
+    assert meta["pretraining"]["experiment"] == "pretrain_sac_smoke"
+
+    over = {"online": {"real_days": 30, "learning_starts_days": 10, "eval_every_days": 10}}
+    days = {}
+    for name, init in (("checkpoint", pre_dir), ("bundle", bundle)):
+        exp = load_experiment(EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": str(init), **over})
+        summary = run_experiment(exp, tmp_path / f"from_{name}", progress=False)
+        assert summary["simulated_days_pretraining"] == pre["simulated_days"]
+        days[name] = pd.read_parquet(tmp_path / f"from_{name}" / "days.parquet")
+    np.testing.assert_array_equal(np.stack(days["bundle"]["points"]), np.stack(days["checkpoint"]["points"]))
+    np.testing.assert_array_equal(days["bundle"]["cost_usd"], days["checkpoint"]["cost_usd"])
+
+    data = bytearray((bundle / WEIGHTS_FILE).read_bytes())
+    data[-1] ^= 1
+    (bundle / WEIGHTS_FILE).write_bytes(bytes(data))
+    exp = load_experiment(EXPERIMENTS / "offline_online_sac_smoke.yaml", {"init_from": str(bundle)})
+    refused = r"^experiment 'offline_online_sac_smoke': init_from: .*sha256.*export-weights"
+    with pytest.raises(ConfigError, match=refused):
+        resolve(exp)

@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal, get_args
 
-from pydantic import AfterValidator, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from rllib_office.blackbox.options import (
     BlackBoxKind,
@@ -60,11 +60,6 @@ PLANNING_DATA = {"dagger_sac": "random", "offline_dagger_sac": "random", "two_st
 
 
 Beta = Annotated[float, Field(ge=0, lt=1)]  # an Adam beta: 1 or more never forgets, below 0 diverges
-# A folder made absolute where the command runs (storage.absolute; a URI as it is): Tune runs each
-# trial in a working folder of its own, where the shipped configs' relative `results/pretrain_sac`
-# would name nothing; and a fine-tuning's balanced replay reads its pretraining's dataset folder
-# from that run's experiment.json, wherever the fine-tuning runs.
-Folder = Annotated[str, AfterValidator(absolute)]
 
 
 class SACParams(ConfigModel):
@@ -121,7 +116,7 @@ class PretrainSchedule(ConfigModel):
     @field_validator("dataset")
     @classmethod
     def _named_or_folder(cls, value: str) -> str:
-        """A shipped dataset's name stays a name; anything else is a `Folder`."""
+        """A shipped dataset's name stays a name; anything else a folder made absolute (storage.absolute)."""
         from rllib_office.data.locate import dataset_name
 
         return value if dataset_name(value) is not None else absolute(value)
@@ -198,7 +193,9 @@ class Experiment(OfficeChoice):
     sac: SACParams | None = None  # every SAC kind needs it; the black-box kinds take none
     online: OnlineSchedule | None = None
     pretrain: PretrainSchedule | None = None
-    init_from: Folder | None = None  # a run folder or a checkpoint
+    init_from: str | None = Field(
+        None, description="a shipped pretraining's name (rllib_office/pretrained/NAME), a run folder or a checkpoint"
+    )
     planning: PlanningSchedule | None = None
     ensemble: EnsembleSchedule | None = None
     blackbox: BlackBoxSchedule | None = None
@@ -207,6 +204,21 @@ class Experiment(OfficeChoice):
     gp: GPOptions | None = None
     model_predictive: ModelPredictiveOptions | None = None
     score: ScoreParams
+
+    @field_validator("init_from")
+    @classmethod
+    def _shipped_or_folder(cls, value: str | None) -> str | None:
+        """A shipped pretraining's name becomes its bundle's folder; anything else a folder made
+        absolute where the command runs (storage.absolute; a URI as it is): Tune runs each trial in
+        a working folder of its own, where the shipped configs' relative `results/pretrain_sac`
+        would name nothing; and a fine-tuning's balanced replay reads its pretraining's dataset
+        folder from that run's experiment.json, wherever the fine-tuning runs."""
+        from rllib_office.pretrained import shipped_pretraining
+
+        if value is None:
+            return None
+        shipped = shipped_pretraining(value)
+        return str(shipped) if shipped is not None else absolute(value)
 
     @model_validator(mode="after")
     def _parts_match_kind(self) -> Experiment:

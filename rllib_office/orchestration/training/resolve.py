@@ -170,7 +170,8 @@ def local_checkpoint(ref: str | Path) -> Path:
 
 def final_checkpoint_ref(run: str | Path, field: str = "run") -> str | Path:
     """Where the last checkpoint of a finished run folder is (named in its summary.json), or `run`
-    itself when it is an algorithm checkpoint (the pretraining ablation picks one of several):
+    itself when it is an algorithm checkpoint (the pretraining ablation picks one of several) or a
+    pretrained bundle (rllib_office.pretrained.bundle):
     an absolute path, or a URI left where it is (checked to exist, never downloaded), so a
     caller that only validates, or hands the reference to a trial, copies nothing."""
     from rllib_office.storage import exists, is_uri, local_copy
@@ -185,7 +186,15 @@ def final_checkpoint_ref(run: str | Path, field: str = "run") -> str | Path:
         if not exists(named):
             raise ConfigError(f"{field}: checkpoint {named!r} named in {ref}/{SUMMARY} does not exist")
         return named
+    from rllib_office.pretrained.bundle import is_bundle, verify_bundle
+
     run_dir = Path(ref).expanduser().resolve()  # Ray's checkpoint reader takes absolute paths only
+    if is_bundle(run_dir):
+        try:
+            verify_bundle(run_dir)  # a damaged file fails here, before Ray starts
+        except ConfigError as exc:
+            raise ConfigError(f"{field}: {exc}") from None
+        return run_dir
     if (run_dir / "rllib_checkpoint.json").exists():
         return run_dir
     summary = run_dir / SUMMARY
