@@ -182,3 +182,30 @@ def test_the_docs_quote_the_paper_only_as_paper_reported_yaml_has_it():
             and not any(all(part.strip() in s for part in q.split("...")) for s in sentences)
         ]
         assert not stray, f"{page} quotes words that tune_configs/paper_reported.yaml does not have: {stray}"
+
+
+def test_the_paper_against_this_run_counts_the_seeds_that_agree():
+    """Per seed, the data cost as the tables derive it, set against the paper's: a claim of 0
+    holds only in a seed below TOU from its first window; a round claim within 25%."""
+    from rllib_office.orchestration.report.build import paper_figures
+    from rllib_office.orchestration.report.text import paper_against_run_markdown, seed_data_costs
+
+    below = np.full(300, TOU - 5.0)
+    rise = np.r_[np.full(100, TOU - 5.0), np.full(60, TOU + 20.0), np.full(140, TOU - 5.0)]
+    trials = []
+    for seed, cost in enumerate((below, rise, np.full(300, TOU + 5.0))):
+        t = _trial(cost, group="Offline-Online SAC")
+        t.summary["seed"] = seed
+        trials.append(t)
+    per_seed = seed_data_costs(trials)
+    assert [s for s, _ in per_seed["Offline-Online SAC"]] == [0, 1, 2]
+    dc = [d for _, d in per_seed["Offline-Online SAC"]]
+    assert dc[0] == 0 and dc[1] is not None and dc[1] > 100 and dc[2] is None
+    _, paper, _ = paper_figures("main")
+    group = "Offline-Online SAC"
+    text = paper_against_run_markdown(per_seed, {group: paper["offline_online_sac"]}, {group: 300})
+    assert f"seed 0: 0, seed 1: {dc[1]:,}, seed 2: never" in text and "It holds in 1 of 3 seeds" in text
+    assert "not within 300 days" in text
+    online = {"Online SAC": [(0, 7_000), (1, 5_000), (2, None)]}
+    text = paper_against_run_markdown(online, {"Online SAC": paper["online_sac"]}, {"Online SAC": 10_000})
+    assert "It holds in 1 of 3 seeds; 1 beat TOU sooner and 1 later or never than the paper's 8,000 days" in text

@@ -32,7 +32,12 @@ from rllib_office.errors import ConfigError, validated
 from rllib_office.orchestration.config.experiment import Kind
 from rllib_office.orchestration.config.sweep import Sweep
 from rllib_office.orchestration.report.tables import COST_AT_DAYS, REGRET_AT_DAYS, Trial, group_figures
-from rllib_office.orchestration.report.text import group_lines, shows_markdown
+from rllib_office.orchestration.report.text import (
+    group_lines,
+    paper_against_run_markdown,
+    seed_data_costs,
+    shows_markdown,
+)
 from rllib_office.paths import CONFIG_DIR
 
 PAPER_FILE = CONFIG_DIR / "paper_reported.yaml"
@@ -325,10 +330,16 @@ def _office_report(out: Path, trials: list[Trial], sweep: Sweep, scenario: Any, 
     figures = group_figures(trials, scenario)
     window = int(trials[0].summary["window_days"])
     lines = group_lines(trials, scenario, base)
+    _, paper, _ = paper_figures(sweep.paper)
+    per_seed = seed_data_costs(trials)
+    claims = {t.group: paper.get(t.kind) for t in trials}
+    days = {t.group: len(t.days) for t in trials}
     md = (
         results_markdown(trials, sweep, figures, base)
         + "\n"
         + shows_markdown(lines, figures, base, window, sweep.expect)
+        + "\n"
+        + paper_against_run_markdown(per_seed, claims, days)
     )
     numbers = {
         "sweep": sweep.name,
@@ -339,6 +350,7 @@ def _office_report(out: Path, trials: list[Trial], sweep: Sweep, scenario: Any, 
         "expect": " ".join(sweep.expect.split()),
         "groups": {g: {k: vars(v) for k, v in stats.items()} for g, stats in figures.items()},
         "shows": lines,
+        "data_cost_per_seed": {g: [{"seed": s, "days": dc} for s, dc in v] for g, v in per_seed.items()},
     }
     name, suffix = (f"{sweep.name}, {office}", f"_{office}") if office else (sweep.name, "")
     titles = {"deployed": "deployed cost against real days", "policy": "deterministic policy against real days"}

@@ -76,3 +76,75 @@ def shows_markdown(
             "would cost if it stopped exploring; the deployed cost (cost_vs_real_days.png) is what it cost.",
         ]
     return "\n".join(out) + "\n"
+
+
+def seed_data_costs(trials: list[Trial]) -> dict[str, list[tuple[int, int | None]]]:
+    """group -> (seed, data cost in real days; None: never below TOU) per trial, by seed: the
+    data cost as the report's tables derive it (scoring.data_cost_days)."""
+    from rllib_office.orchestration.scoring import data_cost_days
+
+    out: dict[str, list[tuple[int, int | None]]] = {}
+    for t in trials:
+        dc = data_cost_days(t.deployed_cost(), float(t.summary["tou_usd_per_day"]), int(t.summary["window_days"]))
+        out.setdefault(t.group, []).append((int(t.summary["seed"]), None if dc is None else int(dc)))
+    return {g: sorted(v) for g, v in out.items()}
+
+
+def _days(dc: int | None) -> str:
+    return "never" if dc is None else f"{dc:,}"
+
+
+def _stating(quotes: list[Any], figure: int) -> str:
+    """The paper's sentence that states `figure` (in its words or in the suite's reading of
+    them), else its first, as ` ("words", where; the suite's reading: ...)`."""
+    if not quotes:
+        return ""
+    spelled = (f"{figure:,}", str(figure))
+    q = next((q for q in quotes if any(f in f"{q.text} {q.reading}" for f in spelled)), quotes[0])
+    reading = f"; the suite's reading: {' '.join(q.reading.split())}" if q.reading else ""
+    return f' ("{" ".join(q.text.split())}", {q.where}{reading})'
+
+
+ROUND = 0.25  # the paper's data costs are round figures ("about 8,000 days"): a seed within 25% agrees
+
+
+def paper_against_run_markdown(
+    per_seed: dict[str, list[tuple[int, int | None]]], claims: dict[str, Any], real_days: dict[str, int]
+) -> str:
+    """`## The paper against this run`: for each controller whose data cost the paper states
+    (`claims`: group -> its PaperFigures), the paper's words, this run's data cost seed by seed,
+    and in how many seeds the two agree; for the others, their seeds alone. A claim of 0 days
+    holds in a seed whose deployed cost is below TOU from its first window on; a claim of N > 0
+    days in a seed within `ROUND` of N, or not below TOU in a run too short to reach N."""
+    out = ["## The paper against this run", ""]
+    for group, seeds in per_seed.items():
+        shown = ", ".join(f"seed {s}: {_days(dc)}" for s, dc in seeds)
+        claim = claims.get(group)
+        n, days = len(seeds), real_days[group]
+        if claim is None or claim.data_cost_days is None:
+            out.append(f"- {group}: the paper has no data cost for it; here, per seed: {shown}.")
+            continue
+        said = claim.data_cost_days
+        words = _stating(claim.quotes, said)
+        never = any(dc is None for _, dc in seeds)
+        if said == 0:
+            agree = sum(dc == 0 for _, dc in seeds)
+            why = (
+                f"; in the other {n - agree} the deployed cost was above TOU's over some trailing window, and "
+                "the data cost counts the days until it fell below to stay"
+                + (f" (never: not within {days:,} days)" if never else "")
+            )
+        else:
+            lo, hi = said * (1 - ROUND), said * (1 + ROUND)
+            agree = sum((dc is None and days < hi) or (dc is not None and lo <= dc <= hi) for _, dc in seeds)
+            sooner = sum(dc is not None and dc < lo for _, dc in seeds)
+            later = n - agree - sooner
+            parts = [f"{sooner} beat TOU sooner"] * bool(sooner) + [f"{later} later or never"] * bool(later)
+            why = f"; {' and '.join(parts)} than the paper's {said:,} days give or take {ROUND:.0%}"
+            if never and days < hi:
+                why += f" (this run's {days:,} days cannot show the seeds that never got there doing so later)"
+        out.append(
+            f"- {group}: the paper, a data cost of {said:,} days{words}; here, per seed: {shown}. "
+            f"It holds in {agree} of {n} seeds{why if agree < n else ''}."
+        )
+    return "\n".join(out) + "\n"
