@@ -93,17 +93,25 @@ def quickstart(
         Path("results/quickstart"),
         "--out",
         "-o",
-        help="The sweep (OUT/sweep: pretraining, trials) and its report (OUT/sweep/report); "
-        "the dataset goes to offline_data/quickstart, shared with `rllib-office sweep quickstart`.",
+        help="The sweep (OUT/sweep: its trials) and its report (OUT/sweep/report: results.md, "
+        "cost_vs_real_days.png, policy_vs_real_days.png, cost_first_1000_days.png).",
     ),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
+    pretrain: bool = typer.Option(
+        False,
+        "--pretrain",
+        help="Make the shipped pretraining again first: the 768,000-day `paper` dataset (offline_data/paper), "
+        "pretrain_sac into OUT/pretrain_sac (about 15 min on 2 idle cores), its bundle over "
+        "rllib_office/pretrained/pretrain_sac.",
+    ),
 ) -> None:
-    """The main job: baselines, the quickstart dataset, a pretraining, Online against
-    Offline-Online SAC (tune_configs/sweeps/quickstart.yaml), then two figures and results.md
-    in OUT/sweep/report. A rerun keeps what is done."""
+    """The main job: baselines, the paper's pretraining (shipped, sha256-checked), then Online
+    SAC, Offline-Online SAC fine-tuned from it and Optuna's GP, 3 seeds x 2,000 real days
+    (tune_configs/sweeps/quickstart.yaml), and the report in OUT/sweep/report: its figures, and
+    results.md with the paper's claims beside this run's seeds. A rerun keeps what is done."""
     from rllib_office.orchestration.quickstart import run_quickstart
 
-    run_quickstart(out, checked_cpus(num_cpus))
+    run_quickstart(out, checked_cpus(num_cpus), pretrain=pretrain)
 
 
 # -- dataset commands (rllib_office.data) ---------------------------------------------------------

@@ -12,6 +12,7 @@ from typer.testing import CliRunner
 
 from rllib_office.cli import app
 from rllib_office.data.locate import DATA_ENV, dataset_location
+from rllib_office.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ROOT / "tune_configs" / "experiments"
@@ -89,14 +90,13 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
 
 
 def test_named_datasets_live_in_one_place(tmp_path, monkeypatch):
-    """The quickstart's sweep names its dataset; the data root decides its folder for every command."""
-    from rllib_office.orchestration.config.sweep import load_sweep
+    """The paper's pretraining names its dataset; the data root decides its folder for every command."""
+    from rllib_office.orchestration.config.experiment import load_experiment
 
     monkeypatch.setenv(DATA_ENV, str(tmp_path))
-    resolved = load_sweep("quickstart")  # a missing named dataset is fine: the sweep makes it
-    name = resolved.pretrain["pretrain"]["dataset"]
-    assert dataset_location(name) == tmp_path / "quickstart"
-    assert dataset_location("./quickstart") == (Path.cwd() / "quickstart").resolve()  # a path stays a path
+    name = load_experiment("pretrain_sac").pretrain.dataset  # a missing named dataset is fine: a sweep makes it
+    assert dataset_location(name) == tmp_path / "paper"
+    assert dataset_location("./paper") == (Path.cwd() / "paper").resolve()  # a path stays a path
 
 
 def _help(*args: str) -> str:
@@ -112,7 +112,8 @@ def test_help_shows_flags_as_flags_and_speaks_to_a_user():
     assert "--resume Continue" in sweep and "<bool>" not in sweep
     assert "--num-cpus <int>" in sweep  # an option that takes a value still shows its type
     quick = _help("quickstart")
-    assert "offline_data/quickstart" in quick and "OUT/sweep/report" in quick and "results.md" in quick
+    assert "--pretrain" in quick and "OUT/sweep/report" in quick and "results.md" in quick
+    assert all(png in quick for png in ("cost_vs_real_days.png", "policy_vs_real_days.png"))
 
 
 def test_ls_lists_a_tune_experiment_by_a_relative_path(ray_session, tmp_path, monkeypatch):
@@ -200,15 +201,41 @@ def test_a_progress_bar_in_a_log_file_writes_a_few_plain_lines(capsys):
 def test_a_resumed_quickstart_says_what_it_kept_and_what_it_runs(tmp_path):
     from rllib_office.orchestration.quickstart import resumed_text
 
-    (tmp_path / "pretrain").mkdir()
-    (tmp_path / "pretrain" / "summary.json").write_text("{}")
     for name in ("SweepTrial_a", "SweepTrial_b"):
         (tmp_path / name).mkdir()
         (tmp_path / name / "trial.json").write_text("{}")
     text = resumed_text(tmp_path, 6)
-    assert "kept the pretraining" in text and "2 of 6 finished trials" in text and "the 4 other trials" in text
-    (tmp_path / "pretrain" / "summary.json").unlink()
-    assert "runs the pretraining" in resumed_text(tmp_path, 2) and "other trials" not in resumed_text(tmp_path, 2)
+    assert "kept 2 of 6 finished trials" in text and "the 4 other trials" in text
+    assert "runs nothing more" in resumed_text(tmp_path, 2)
+
+
+def test_the_shipped_pretraining_is_the_papers_and_checks_its_weights(tmp_path):
+    """The main job's Offline-Online SAC fine-tunes the package's bundle of pretrain_sac (the
+    paper's 768,000 days, 15 epochs); its sha256 is checked and what made it is said."""
+    from rllib_office.orchestration.config.sweep import load_sweep
+    from rllib_office.orchestration.quickstart import pretraining_text
+    from rllib_office.orchestration.training.resolve import resolve
+    from rllib_office.pretrained import shipped_pretraining
+    from rllib_office.pretrained.bundle import WEIGHTS_FILE, verify_bundle
+
+    folder = shipped_pretraining("pretrain_sac")
+    assert folder is not None, "rllib_office/pretrained/pretrain_sac is missing: rllib-office quickstart --pretrain"
+    meta = verify_bundle(folder)
+    assert meta["pretraining"]["experiment"] == "pretrain_sac" and meta["pretraining"]["dataset"] == "paper"
+    assert (folder / WEIGHTS_FILE).stat().st_size < 5_000_000  # small enough to ship
+    assert "checked" in pretraining_text() and "quickstart --pretrain" in pretraining_text()
+    resolved = load_sweep("quickstart")
+    fine_tuned = [e for e in resolved.every_experiment() if e.init_from is not None]
+    assert fine_tuned and all(e.init_from == str(folder) for e in fine_tuned)
+    assert all(e.online.offline_fraction == 0 for e in fine_tuned)  # the paper's protocol: no balanced replay
+    assert resolve(fine_tuned[0]).init_checkpoint == str(folder)
+    copy = tmp_path / "pretrain_sac"
+    shutil.copytree(folder, copy)
+    data = bytearray((copy / WEIGHTS_FILE).read_bytes())
+    data[len(data) // 2] ^= 1
+    (copy / WEIGHTS_FILE).write_bytes(bytes(data))
+    with pytest.raises(ConfigError, match="sha256"):
+        verify_bundle(copy)
 
 
 def test_the_configuration_reference_is_current():

@@ -85,16 +85,22 @@ def test_grid_counts_trials_and_days(tmp_path):
 
 @pytest.fixture(scope="module")
 def smoke_sweep(ray_session, tmp_path_factory) -> Path:
-    """The quickstart sweep on smoke budgets: a pretraining, then Online and Offline-Online SAC."""
+    """The quickstart sweep with a pretraining stage instead of the shipped one, on smoke
+    budgets: a pretraining, then Online and Offline-Online SAC fine-tuned from it."""
     from rllib_office.data.generate import generate_dataset
     from rllib_office.orchestration.training.sweep import run_sweep
 
     base = tmp_path_factory.mktemp("sweep")
     data = generate_dataset("smoke", base / "data", progress=False)
+    pretrain = {"dataset": str(data), "epochs": 1, "updates_per_iteration": 5, "checkpoint_every_epochs": 1}
     overrides = {
+        "experiments": [
+            {"config": "online_sac", "label": "Online SAC"},
+            {"config": "offline_online_sac", "label": "Offline-Online SAC"},
+        ],
         "overrides": SHORT,
         "grid": {"seed": [3]},
-        "pretrain": {"overrides": {"pretrain": {"dataset": str(data), "epochs": 1, "updates_per_iteration": 5}}},
+        "pretrain": {"experiment": "pretrain_sac", "overrides": {"name": "pretrain_smoke", "pretrain": pretrain}},
     }
     resolved = load_sweep("quickstart", overrides)
     assert resolved.trials == 2
