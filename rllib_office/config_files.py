@@ -58,6 +58,11 @@ def nested(dotted: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+# libyaml's safe loader where PyYAML has it (the same documents, about 10x faster: a scenario is
+# read on every advice), else the pure-Python one.
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def deep_merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
     """`top` over `base`, merging nested mappings key by key."""
     out = copy.deepcopy(base)
@@ -77,7 +82,7 @@ def read_config(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict[str, Any
     if path in _seen:
         raise ConfigError(f"config: {path}: `extends` forms a cycle")
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        data = yaml.load(path.read_text(), Loader=SAFE_LOADER) or {}
     except yaml.YAMLError as exc:
         raise ConfigError(f"config: {path}: not valid YAML ({str(exc).splitlines()[0]})") from None
     if not isinstance(data, dict):

@@ -72,15 +72,7 @@ class DayLoop:
 
     def train(self) -> dict[str, Any]:
         """One iteration: deploy its days, hand each outcome to the policy; evaluate when due."""
-        costs = []
-        for _ in range(self.schedule.days_per_iteration):
-            d = self.policy.next_day(self.env.observation())
-            _, reward, terminated, truncated, info = self.env.step(np.asarray(d.action, np.float32))
-            self.day_log.append(**day_row(len(self.day_log), self.iteration, info, reward))
-            self.policy.observe(info)
-            costs.append(float(info["cost_usd"]))
-            if terminated or truncated:
-                self.env.reset()
+        costs = [float(self.deploy_day()["cost_usd"]) for _ in range(self.schedule.days_per_iteration)]
         self._maybe_evaluate(len(costs))
         self.iteration += 1
         last_eval = self.eval_log.frame()["cost_usd"].iloc[-1] if len(self.eval_log) else float("nan")
@@ -91,6 +83,20 @@ class DayLoop:
             EVAL_COST: float(last_eval),
             **self.policy.metrics(),
         }
+
+    def deploy_day(self) -> dict[str, Any]:
+        """One real day: the policy's action for the target office's observation, deployed, the
+        row logged, the outcome handed back to the policy; the office's info is returned. The
+        whole of a day, so whatever drives the loop day by day (the advisor, whose target office
+        replays a building's meter log: rllib_office.control.metered_office) runs the very days
+        `train` runs."""
+        d = self.policy.next_day(self.env.observation())
+        _, reward, terminated, truncated, info = self.env.step(np.asarray(d.action, np.float32))
+        self.day_log.append(**day_row(len(self.day_log), self.iteration, info, reward))
+        self.policy.observe(info)
+        if terminated or truncated:
+            self.env.reset()
+        return info
 
     def _maybe_evaluate(self, new_days: int) -> None:
         """The policy's best action on the private office each time `eval_every_days` days have

@@ -161,7 +161,12 @@ class OfficeEnv(gym.Env):
         a = np.asarray(action)
         if a.shape != (HOURS,):
             raise ConfigError(f"action: expected shape ({HOURS},) (got {a.shape})")
-        out = self._day_outcome(self.office.points_from_action(a[None, :]))
+        return self.deploy_points(self.office.points_from_action(a[None, :])[0])
+
+    def deploy_points(self, points: np.ndarray):
+        """`step` for the day's points themselves (10,) in [0, points_max], as a building deploys
+        them (rllib_office.control.meter_export: a simulated office's meter log)."""
+        out = self._day_outcome(np.asarray(points, np.float64).reshape(1, HOURS))
         demand = out.demand_wh[0]
         info = {
             "points": out.points[0],
