@@ -447,6 +447,117 @@ def planning_train(
 # -- end planning model -----------------------------------------------------------------------------
 
 
+# -- the advisor (docs/deploy.md) -------------------------------------------------------------------
+def _price_list(prices: str | None) -> list[float] | None:
+    if prices is None:
+        return None
+    try:
+        return [float(x) for x in prices.split(",")]
+    except ValueError:
+        raise ConfigError(f"--prices: 10 comma-separated numbers in $/kWh (got {prices!r})") from None
+
+
+@app.command("advise-init")
+@user_errors
+def advise_init(
+    state_dir: Path = typer.Argument(..., help="The advisor's state folder to make (refused if it holds one)."),
+    experiment: str = typer.Option(..., "--experiment", "-e", help="The controller: an experiment name or YAML."),
+    set_: list[str] = typer.Option([], "--set", help="Override a field: --set scenario=paper --set seed=3"),
+) -> None:
+    """Make an advisor state folder: the office and the controller (a day-by-day experiment kind)."""
+    from rllib_office.config_files import parse_sets
+    from rllib_office.orchestration.advisor.advise import check_advisable
+    from rllib_office.orchestration.advisor.state import init_state
+    from rllib_office.orchestration.config.experiment import load_experiment
+
+    exp = load_experiment(experiment, parse_sets(set_))
+    check_advisable(exp)
+    init_state(state_dir, exp)
+    typer.echo(f"advisor state in {state_dir}: {exp.kind} on office {exp.office.name!r}, seed {exp.seed}")
+
+
+@app.command()
+@user_errors
+def advise(
+    state_dir: Path = typer.Argument(..., help="The advisor's state folder (rllib-office advise-init)."),
+    log: Path | None = typer.Option(
+        None, "--log", "-l", help="The meter's day log (.csv or .parquet, docs/deploy.md)."
+    ),
+    prices: str | None = typer.Option(
+        None, "--prices", help="Tomorrow's 10 prices in $/kWh, comma-separated (default: the office's fixed tariff)."
+    ),
+    as_json: bool = typer.Option(False, "--json", help="Print a JSON object instead of text."),
+) -> None:
+    """Append the log's new days, refit the controller, print tomorrow's points and predicted bill."""
+    from rllib_office.orchestration.advisor.advise import run_advice
+
+    advice = run_advice(state_dir, log, _price_list(prices))
+    typer.echo(json.dumps(advice.as_dict()) if as_json else advice.text())
+
+
+@app.command()
+@user_errors
+def serve(
+    state_dir: Path = typer.Argument(..., help="The advisor's state folder (rllib-office advise-init)."),
+    port: int = typer.Option(8000, help="The port on 127.0.0.1 (the only interface served)."),
+    token_file: Path | None = typer.Option(None, help="The token requests carry (default: $RAY_AUTH_TOKEN, ...)."),
+) -> None:
+    """Serve the advisor over HTTP on 127.0.0.1 (Ray Serve): POST /day, GET /advice, with a token."""
+    import time
+
+    from rllib_office.orchestration.advisor.serve import HOST, serve_token, start_advisor
+    from rllib_office.ray_setup import init_ray
+
+    token = serve_token(token_file)
+    init_ray(num_cpus=1)
+    start_advisor(state_dir, token, port)
+    typer.echo(f"advisor on http://{HOST}:{port} (GET /advice, POST /day; Authorization: Bearer TOKEN); Ctrl-C stops")
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        pass
+
+
+@app.command("advise-rehearse")
+@user_errors
+def advise_rehearse(
+    state_dir: Path = typer.Argument(..., help="A fresh advisor state folder (rllib-office advise-init)."),
+    days: int = typer.Option(..., "--days", "-n", help="Days of the simulated office to advise."),
+    log: Path = typer.Option(..., "--log", "-l", help="Where the simulated office writes its meter log (.csv)."),
+) -> None:
+    """Rehearse on the state's office, simulated: it deploys each advice and logs its day, the advisor reads it."""
+    from rllib_office.orchestration.advisor.rehearse import rehearse
+
+    typer.echo(rehearse(state_dir, days, log).text())
+
+
+@bench_app.command("advise")
+@user_errors
+def bench_advise_cmd(
+    experiment: str = typer.Option("cmaes", "--experiment", "-e", help="A day-by-day experiment name or YAML."),
+    set_: list[str] = typer.Option([], "--set", help="Override a field: --set scenario=paper"),
+    days: int = typer.Option(1000, help="Days of meter log before the timed advice."),
+) -> None:
+    """Seconds of one day's advice with a long meter log (in process, and as the command)."""
+    from rllib_office.config_files import parse_sets
+    from rllib_office.orchestration.advisor.advise import check_advisable
+    from rllib_office.orchestration.bench.advisor import bench_advise
+    from rllib_office.orchestration.config.experiment import load_experiment
+
+    exp = load_experiment(experiment, parse_sets(set_))
+    check_advisable(exp)
+    r = bench_advise(exp, days)
+    typer.echo(
+        f"{r.kind} on {r.scenario}, {r.log_days} days of log: advice {r.in_process_s:.2f} s in process "
+        f"({r.in_process_cpu_s:.2f} s CPU), {r.command_s:.2f} s as `rllib-office advise` in a fresh Python "
+        f"({r.command_cpu_s:.2f} s CPU)"
+    )
+
+
+# -- end advisor ------------------------------------------------------------------------------------
+
+
 def main() -> None:
     app(prog_name="rllib-office")
 

@@ -113,9 +113,14 @@ def _number(cell: Any) -> float | None:
 
 
 def read_day_log(path: str | Path, scenario: Scenario) -> MeterDays:
-    """The log's days, every cell checked against the office (see the module doc)."""
+    """The log file's days, every cell checked against the office (see the module doc)."""
     path = Path(path)
-    raw = _raw(path)
+    return check_day_log(_raw(path), path, scenario)
+
+
+def check_day_log(raw: pd.DataFrame, path: str | Path, scenario: Scenario) -> MeterDays:
+    """Days given as a table of the log's columns (a file's, or a request's rows), checked; errors
+    name `path` (the file, or where the rows came from), the row and the column."""
     rtp = scenario.tariffs is not None
     needed = (DATE, *POINTS, *KWH, *(PRICES if rtp else ()))
     for column in needed:
