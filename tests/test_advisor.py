@@ -90,22 +90,23 @@ def _break(frame: pd.DataFrame, row: int, column: str, value: object) -> pd.Data
     return bad
 
 
-# (name, how the log is broken, the row and the column the error must name)
+# (name, how the log is broken, the row and the column the error names, what it says). Rows 1-3
+# are the accepted days, 4-8 the new ones: each break but the last is in a new day.
 BAD_LOGS = [
-    ("missing hour", lambda f: _break(f, 3, KWH[4], ""), 4, KWH[4]),
-    ("missing hour column", lambda f: f.drop(columns=KWH[9]), None, KWH[9]),
-    ("negative kWh", lambda f: _break(f, 1, KWH[2], -3.5), 2, KWH[2]),
-    ("non-numeric kWh", lambda f: _break(f, 2, KWH[0], "12,5"), 3, KWH[0]),
-    ("duplicated date", lambda f: _break(f, 5, "date", f.loc[4, "date"]), 6, "date"),
-    ("out-of-order date", lambda f: _break(f, 5, "date", "2024-12-31"), 6, "date"),
-    ("points above 10", lambda f: _break(f, 6, POINTS[7], 10.5), 7, POINTS[7]),
-    ("negative points", lambda f: _break(f, 6, POINTS[0], -0.1), 7, POINTS[0]),
-    ("an accepted day changed", lambda f: _break(f, 0, KWH[5], float(f.loc[0, KWH[5]]) + 1), 1, KWH[5]),
+    ("missing hour", lambda f: _break(f, 3, KWH[4], ""), 4, KWH[4], "missing hour"),
+    ("missing hour column", lambda f: f.drop(columns=KWH[9]), None, KWH[9], "missing"),
+    ("negative kWh", lambda f: _break(f, 4, KWH[2], -3.5), 5, KWH[2], "negative"),
+    ("non-numeric kWh", lambda f: _break(f, 5, KWH[0], "12,5"), 6, KWH[0], "not a number"),
+    ("duplicated date", lambda f: _break(f, 5, "date", f.loc[4, "date"]), 6, "date", "repeats row 5"),
+    ("out-of-order date", lambda f: _break(f, 5, "date", "2024-12-31"), 6, "date", "comes before row 5"),
+    ("points above 10", lambda f: _break(f, 6, POINTS[7], 10.5), 7, POINTS[7], "outside [0, 10]"),
+    ("negative points", lambda f: _break(f, 6, POINTS[0], -0.1), 7, POINTS[0], "outside [0, 10]"),
+    ("an accepted day changed", lambda f: _break(f, 0, KWH[5], float(f.loc[0, KWH[5]]) + 1), 1, KWH[5], "as accepted"),
 ]
 
 
-@pytest.mark.parametrize("name,breaks,row,column", BAD_LOGS, ids=[b[0] for b in BAD_LOGS])
-def test_bad_log_is_refused_in_one_line_and_changes_nothing(tmp_path: Path, name, breaks, row, column) -> None:
+@pytest.mark.parametrize("name,breaks,row,column,says", BAD_LOGS, ids=[b[0] for b in BAD_LOGS])
+def test_bad_log_is_refused_in_one_line_and_changes_nothing(tmp_path: Path, name, breaks, row, column, says) -> None:
     """Each bad log: exit 2, one line naming the file, row and column; the state byte for byte as it was."""
     folder, log, logged = _state_with_days(tmp_path, 3)
     meter = SimulatedMeter({"scenario": OFFICE}, 0)
@@ -120,10 +121,13 @@ def test_bad_log_is_refused_in_one_line_and_changes_nothing(tmp_path: Path, name
     assert result.exit_code == 2, result.output
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, lines
-    assert str(bad) in lines[0] and f"column {column}" in lines[0]
+    assert str(bad) in lines[0] and f"column {column}" in lines[0] and says in lines[0], lines[0]
     if row is not None:
         assert f"row {row}," in lines[0]
     assert _snapshot(folder) == before
+    ok = tmp_path / "good_log.csv"
+    frame.to_csv(ok, index=False)
+    assert CliRunner().invoke(app, ["advise", str(folder), "--log", str(ok)]).exit_code == 0  # the unbroken log passes
 
 
 def test_rtp_office_log_without_prices_is_refused(tmp_path: Path) -> None:
@@ -138,6 +142,7 @@ def test_rtp_office_log_without_prices_is_refused(tmp_path: Path) -> None:
     before = _snapshot(folder)
     frame = days.frame()
     cases = {
+        "no_prices": (frame.drop(columns=list(PRICES)), f"column {PRICES[0]}: missing: office"),
         "no_column": (frame.drop(columns=PRICES[3]), f"column {PRICES[3]}"),
         "empty_cell": (_break(frame, 1, PRICES[6], ""), f"row 2, column {PRICES[6]}"),
         "not_a_profile": (_break(frame, 0, PRICES[0], 0.5), "row 1, column price_08..price_17"),
@@ -196,3 +201,13 @@ def test_state_folder_is_never_overwritten(tmp_path: Path) -> None:
     result = CliRunner().invoke(app, ["advise-init", str(folder), "-e", "random_search", "--set", f"scenario={OFFICE}"])
     assert result.exit_code == 2 and "already an advisor state folder" in result.stderr
     assert _snapshot(folder) == before
+
+
+def test_the_documented_example_log_is_accepted(tmp_path: Path) -> None:
+    """docs/examples/day_log.csv (docs/deploy.md) is a log the advisor takes: its 5 days accepted."""
+    example = Path(__file__).parents[1] / "docs" / "examples" / "day_log.csv"
+    folder = tmp_path / "state"
+    init_state(folder, load_experiment("cmaes", {"scenario": OFFICE}))
+    result = CliRunner().invoke(app, ["advise", str(folder), "--log", str(example), "--json"])
+    assert result.exit_code == 0, result.output
+    assert '"new_days": 5' in result.stdout and Advisor(folder).days.dates[-1] == "2025-01-10"

@@ -213,8 +213,9 @@ def test_rllib_is_imported_under_rl_only():
 
 
 # orchestration's rooms, lowest first: each imports only rooms before it (data flows config ->
-# training -> results -> figures; the quickstart drives a sweep and its report).
-ORCHESTRATION_LAYERS = ("cluster", "config", "scoring", "training", "bench", "report", "quickstart")
+# training -> results -> figures; the quickstart drives a sweep and its report; the advisor
+# drives the registry's controllers on a building's log, and its bench times it).
+ORCHESTRATION_LAYERS = ("cluster", "config", "scoring", "training", "advisor", "bench", "report", "quickstart")
 
 
 def _layer(module: str) -> int | None:
