@@ -126,7 +126,7 @@ def check_day_log(raw: pd.DataFrame, path: str | Path, scenario: Scenario) -> Me
     for column in needed:
         if column not in raw.columns:
             what = (
-                f"missing: office {scenario.name!r}'s tariff changes by day, each day needs its 10 prices"
+                f"missing: office {scenario.name!r} has a tariff that changes by day: each day needs its 10 prices"
                 if column in PRICES
                 else "missing (a day log has date, points_08..points_17, kwh_08..kwh_17 and price_08..price_17)"
             )
@@ -172,7 +172,7 @@ def check_day_log(raw: pd.DataFrame, path: str | Path, scenario: Scenario) -> Me
                     raise ConfigError(f"{where} {PRICES[h]}: {g!r} $/kWh is negative")
                 if fixed is not None and abs(g - fixed[h]) > PRICE_MATCH:
                     raise ConfigError(
-                        f"{where} {PRICES[h]}: {g!r} $/kWh is not office {scenario.name!r}'s fixed tariff "
+                        f"{where} {PRICES[h]}: {g!r} $/kWh is not the fixed tariff of office {scenario.name!r} "
                         f"({fixed[h]:g}); leave the prices out or give that tariff"
                     )
                 prices[i, h] = g
@@ -214,7 +214,7 @@ def tomorrow_tariff(prices: list[float] | None, scenario: Scenario, source: str 
     if prices is None:
         if scenario.tariffs is not None:
             raise ConfigError(
-                f"{source}: office {scenario.name!r}'s tariff changes by day: give tomorrow's 10 prices ($/kWh)"
+                f"{source}: office {scenario.name!r} has a tariff that changes by day: give tomorrow's 10 prices"
             )
         return np.asarray(scenario.tariff, np.float64).copy()
     g = np.asarray(prices, np.float64)
@@ -239,6 +239,6 @@ def catalogue_profiles(prices: np.ndarray, scenario: Scenario, path: str | Path,
         row = int(np.flatnonzero(~found)[0])
         raise ConfigError(
             f"{path}: row {first_row + row}, column {PRICES[0]}..{PRICES[-1]}: {prices[row].tolist()} is none of "
-            f"office {scenario.name!r}'s {len(catalogue)} tariff profiles (its controllers learn per profile)"
+            f"the {len(catalogue)} tariff profiles of office {scenario.name!r} (its controllers learn per profile)"
         )
     return gap.argmin(axis=1).astype(np.int64)

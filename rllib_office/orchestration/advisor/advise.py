@@ -211,7 +211,7 @@ class Advisor:
             profile = int(catalogue_profiles(g, self.scenario, "--prices")[0])
         except ConfigError:
             raise ConfigError(
-                f"--prices: {g.tolist()} is none of office {self.scenario.name!r}'s tariff profiles"
+                f"--prices: {g.tolist()} is none of the tariff profiles of office {self.scenario.name!r}"
             ) from None
         return g, profile
 
