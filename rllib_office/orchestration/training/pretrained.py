@@ -13,6 +13,8 @@ from rllib_office.control.tables import COUNTS_FILE
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.training.resolve import EXPERIMENT_FILE, SUMMARY, final_checkpoint_ref
 
+EVALUATION = ("scenario", "eval_final_usd_per_year", "tou_usd_per_year", "oracle_usd_per_year")
+
 
 def export_pretraining(run: str | Path, out: Path, remade_by: str | None = None) -> dict[str, Any]:
     """Writes the bundle of the finished pretraining run folder `run` into `out`; returns its
@@ -41,6 +43,6 @@ def export_pretraining(run: str | Path, out: Path, remade_by: str | None = None)
             "seed": experiment["seed"],
             "checkpoint": ckpt.name,
         },
-        "evaluation": {k: summary[k] for k in ("final_eval_usd_per_day", "tou_usd_per_day") if k in summary},
+        "evaluation": {k: summary[k] for k in EVALUATION if k in summary},  # its policy on the target office
     }
     return write_bundle(out, weights, log_alpha, about, keep=[experiment_file, ckpt / COUNTS_FILE])
