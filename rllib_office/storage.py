@@ -10,6 +10,12 @@ what it needs into the same mirror first. The mirror is a cache: safe to delete.
 
 Credentials and endpoints are pyarrow's: `AWS_ACCESS_KEY_ID`, `AWS_SECRET_ACCESS_KEY`,
 `AWS_DEFAULT_REGION`, `AWS_ENDPOINT_URL` (an S3-compatible server), and so on.
+
+An endpoint that stops answering (a restart, a network cut) is waited for: every pull, push and
+copy is retried, with growing pauses, for `$RLLIB_OFFICE_STORAGE_RETRY_S` seconds (default 120;
+pyarrow's own client gives up after 3 quick attempts), then fails in one line
+(`StorageUnavailable`) that the commands turn into what to run to continue. A push re-sends
+whole files, so a retried one is never doubled.
 """
 
 from __future__ import annotations
@@ -19,13 +25,54 @@ import os
 import re
 import shutil
 import tempfile
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
-from rllib_office.errors import ConfigError
+from rllib_office.errors import ConfigError, RunIncomplete
 
+T = TypeVar("T")
 STAGE_ENV = "RLLIB_OFFICE_STAGE"
+RETRY_ENV = "RLLIB_OFFICE_STORAGE_RETRY_S"
+DEFAULT_RETRY_S = 120.0
+_MAX_PAUSE_S = 10.0
+
+
+class StorageUnavailable(RunIncomplete):
+    """The storage endpoint did not answer within the retry window; nothing written here is lost
+    (the mirror keeps it, the bucket keeps what it got): the command run again continues."""
+
+
+def retry_seconds() -> float:
+    """How long a storage operation is retried: `$RLLIB_OFFICE_STORAGE_RETRY_S`, default 120 s."""
+    raw = os.environ.get(RETRY_ENV, "")
+    try:
+        seconds = float(raw) if raw else DEFAULT_RETRY_S
+    except ValueError:
+        raise ConfigError(f"${RETRY_ENV}: seconds, a number >= 0 (got {raw!r})") from None
+    if not seconds >= 0:
+        raise ConfigError(f"${RETRY_ENV}: seconds, a number >= 0 (got {raw!r})")
+    return seconds
+
+
+def retrying(uri: str, what: str, fn: Callable[[], T]) -> T:
+    """`fn()`, retried while the storage raises OSError (pyarrow's error for an endpoint that does
+    not answer), with pauses of 1, 2, 4... s up to the retry window; then one line."""
+    window = retry_seconds()
+    deadline, pause = time.monotonic() + window, 1.0
+    while True:
+        try:
+            return fn()
+        except OSError as exc:
+            if time.monotonic() + pause > deadline:
+                reason = " ".join(str(exc).split())[:200]
+                raise StorageUnavailable(f"{uri}: {what} failed for {window:.0f} s ({reason})") from None
+            time.sleep(pause)
+            pause = min(2 * pause, _MAX_PAUSE_S)
+
+
 CHECKPOINTS = "checkpoint_*"  # Tune's checkpoint folders: in the URI already, never pushed again
 _SCHEME = re.compile(r"^([a-zA-Z][a-zA-Z0-9+.-]*)://")
 
@@ -88,8 +135,12 @@ class Location:
         """The URI's files into a fresh mirror (none under a folder matching `skip`)."""
         if self.uri is None:
             return
-        shutil.rmtree(self.local, ignore_errors=True)
-        _download(self.uri, self.local, skip)
+
+        def fetch() -> None:
+            shutil.rmtree(self.local, ignore_errors=True)
+            _download(self.uri, self.local, skip)
+
+        retrying(self.uri, "download", fetch)
 
     def push(self, sub: str | None = None, skip: tuple[str, ...] = (CHECKPOINTS,), last: str | None = None) -> None:
         """The mirror's files (or those under `sub`) to the URI, none under a folder matching `skip`;
@@ -105,9 +156,14 @@ class Location:
             if any(fnmatch.fnmatch(part, pattern) for part in rel.parts[:-1] for pattern in skip):
                 continue
             target = f"{root.rstrip('/')}/{rel.as_posix()}"
-            fs.create_dir(target.rsplit("/", 1)[0], recursive=True)
-            with file.open("rb") as src, fs.open_output_stream(target) as dst:
-                shutil.copyfileobj(src, dst)
+            retrying(self.uri, "upload", lambda file=file, target=target: _upload(fs, file, target))
+
+
+def _upload(fs: Any, file: Path, target: str) -> None:
+    """One file to the storage, whole (an S3 object is written on close, so a failed try leaves none)."""
+    fs.create_dir(target.rsplit("/", 1)[0], recursive=True)
+    with file.open("rb") as src, fs.open_output_stream(target) as dst:
+        shutil.copyfileobj(src, dst)
 
 
 def location(ref: str | Path) -> Location:
@@ -134,14 +190,19 @@ def local_copy(ref: str | Path) -> Path:
         fs, path = _filesystem(loc.uri)
         import pyarrow.fs as pafs
 
-        kind = fs.get_file_info(path).type
+        kind = retrying(loc.uri, "lookup", lambda: fs.get_file_info(path).type)
         if kind == pafs.FileType.NotFound:
             raise ConfigError(f"{loc.uri}: not found")
         done = tmp / "copy"
-        if kind == pafs.FileType.File:
-            _copy_file(fs, path, done)
-        else:
-            _download(loc.uri, done, ())
+
+        def fetch() -> None:
+            shutil.rmtree(done, ignore_errors=True)
+            if kind == pafs.FileType.File:
+                _copy_file(fs, path, done)
+            else:
+                _download(loc.uri, done, ())
+
+        retrying(loc.uri, "download", fetch)
         try:
             os.replace(done, loc.local)
         except OSError:  # another trial on this node put the same copy there first
@@ -169,7 +230,7 @@ def exists(ref: str) -> bool:
     import pyarrow.fs as pafs
 
     fs, path = _filesystem(ref)
-    return fs.get_file_info(path).type != pafs.FileType.NotFound
+    return retrying(ref, "lookup", lambda: fs.get_file_info(path).type) != pafs.FileType.NotFound
 
 
 def _copy_file(fs: Any, path: str, target: Path) -> None:

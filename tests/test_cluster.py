@@ -120,8 +120,14 @@ def two_nodes():
     worker = [str(BIN / "ray"), "start", "--address", f"{LOOPBACK}:{gcs}", "--node-ip-address", LOOPBACK,
               "--num-cpus", "1", "--disable-usage-stats", *worker_temp, *_node_ports(ports[6:12])]  # fmt: skip
     try:
-        for cmd in (head, worker):
-            r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
+        for cmd, temp in ((head, "head"), (worker, "worker")):
+            for attempt in range(3):
+                r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
+                # On a loaded machine a node may miss Ray's fixed 30 s to register with the GCS
+                # (ray/_private/node.py): what the failed start left is stopped and it starts again.
+                if r.returncode == 0 or "timed out during startup" not in r.stderr or attempt == 2:
+                    break
+                _stop(str(root / temp))
             assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
         yield env, dash, root
     finally:

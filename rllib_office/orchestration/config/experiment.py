@@ -24,6 +24,7 @@ from rllib_office.blackbox.options import (
 )
 from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
+from rllib_office.orchestration.config.faults import DEFAULT_MAX_FAILURES, MaxFailures
 from rllib_office.paths import EXPERIMENT_DIR
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
 from rllib_office.sim.scenario import OfficeChoice
@@ -207,6 +208,7 @@ class Experiment(OfficeChoice):
     gp: GPOptions | None = None
     model_predictive: ModelPredictiveOptions | None = None
     score: ScoreParams
+    max_failures: MaxFailures = DEFAULT_MAX_FAILURES  # `train`'s fault policy (a sweep's is the sweep's)
 
     @model_validator(mode="after")
     def _parts_match_kind(self) -> Experiment:

@@ -23,6 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from rllib_office.config_files import ConfigModel, config_path, deep_merge, nested, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.orchestration.config.experiment import Experiment
+from rllib_office.orchestration.config.faults import DEFAULT_MAX_FAILURES, MaxFailures
 from rllib_office.paths import EXPERIMENT_DIR, SWEEP_DIR
 
 SEED = "seed"
@@ -120,6 +121,7 @@ class Sweep(ConfigModel):
     pretrain: PretrainStage | None = None
     max_concurrent_trials: int = Field(ge=1)
     resources_per_trial: Resources = Resources()
+    max_failures: MaxFailures = DEFAULT_MAX_FAILURES  # the sweep's trials follow this, not their experiments'
     paper: str = Field("main", description="the section of tune_configs/paper_reported.yaml the report sets beside")
 
     @model_validator(mode="after")

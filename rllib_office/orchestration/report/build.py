@@ -170,6 +170,7 @@ def results_markdown(trials: list[Trial], sweep: Sweep, figures: dict[str, Any],
     lines += _baseline_notes(baselines)
     lines += savings_markdown(figures, baselines, kinds, paper, paper_baselines)
     lines += data_days_markdown(trials)
+    lines += restores_markdown(trials)
     if paper:
         said = (
             f"The paper's figures: {source}, quoted from its text in tune_configs/paper_reported.yaml, each "
@@ -261,6 +262,21 @@ def data_days_markdown(trials: list[Trial]) -> list[str]:
             f"{a['data_days_billed_usd_per_year']:,.0f} | {a['data_days_real_usd']:,.0f} | "
             f"{a['data_days_real_usd_per_year']:,.0f} |"
         )
+    return lines
+
+
+def restores_markdown(trials: list[Trial]) -> list[str]:
+    """The trials Tune restored from a checkpoint (a lost node, a failed upload, a resume), as
+    each reported it (summary.json's `restore`, from the trial's last result); none: one line."""
+    from rllib_office.orchestration.training.faults import RESTORE, restore_line
+
+    restored = [t for t in trials if t.summary.get(RESTORE)]
+    if not restored:
+        return ["", "Restores: no trial was restored from a checkpoint (each ran through in one go)."]
+    lines = ["", f"Restores: {len(restored)} of {len(trials)} trials were restored from a checkpoint "
+             "(a lost node, a failed upload or a resume), each as its last result says:", ""]  # fmt: skip
+    for t in restored:
+        lines.append(f"- {restore_line(t.summary.get('trial', t.group), t.summary[RESTORE])}")
     return lines
 
 

@@ -24,7 +24,7 @@ from rllib_office.errors import ConfigError, RunIncomplete
 from rllib_office.orchestration.config.experiment import Experiment
 from rllib_office.orchestration.config.sweep import PRETRAIN_CHECKPOINT, SEED, ResolvedSweep
 from rllib_office.orchestration.training.resolve import EXPERIMENT_FILE, SUMMARY, RunInputs
-from rllib_office.storage import Location, base_name, parent_ref
+from rllib_office.storage import Location, StorageUnavailable, base_name, parent_ref
 
 SWEEP_FILE, TRIALS_FILE = "sweep.json", "trials.json"
 TRIAL_FILE = "trial.json"  # in each trial folder: its label, group and parameters
@@ -130,7 +130,7 @@ def _to_keep(resolved: ResolvedSweep) -> int | None:
 
 def _what_runs(resolved: dict[str, Any]) -> dict[str, Any]:
     """A saved sweep without what changes no trial: its file's path and its words."""
-    words = {"description": None, "expect": None}
+    words = {"description": None, "expect": None, "max_failures": None}  # a resume keeps Tune's saved policy
     return {**resolved, "source": None, "sweep": {**resolved["sweep"], **words}}
 
 
@@ -153,6 +153,7 @@ def run_sweep(
     from ray import tune
 
     from rllib_office.control.tables import REAL_DAYS
+    from rllib_office.orchestration.training.faults import failure_config
     from rllib_office.orchestration.training.loggers import tune_loggers
     from rllib_office.orchestration.training.train import progress_callback
     from rllib_office.orchestration.training.trial import SweepConstants, SweepTrial
@@ -199,7 +200,7 @@ def run_sweep(
                 name=base_name(loc.ref),
                 storage_path=parent_ref(loc.ref),
                 checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=_to_keep(resolved)),
-                failure_config=tune.FailureConfig(max_failures=0),
+                failure_config=failure_config(resolved.sweep.max_failures),
                 verbose=0,
                 callbacks=callbacks,
             )
@@ -211,12 +212,16 @@ def run_sweep(
         grid = tuner.fit()
         return write_trials(constants, grid, loc)
     finally:
-        loc.push()  # what this machine wrote (sweep.json, finished trials' tables) to the URI
+        try:
+            loc.push()  # what this machine wrote (sweep.json, finished trials' tables) to the URI
+        except StorageUnavailable as exc:  # the checkpoints are in the bucket: a resume writes the tables again
+            raise SweepIncomplete(f"{exc}; once it answers, continue with --resume") from None
 
 
 def write_trials(constants: Any, grid: Any, out: Location) -> list[dict[str, Any]]:
     """Each finished trial's tables and summary into its folder; the index into trials.json."""
     from rllib_office.control.tables import COUNTS_FILE, SIMULATED_DAYS
+    from rllib_office.orchestration.training.faults import RESTORE, restore_line, restore_record
     from rllib_office.orchestration.training.train import finish_run
     from rllib_office.orchestration.training.trial import NODE_ID, NODE_IP
     from rllib_office.storage import local_copy
@@ -248,6 +253,7 @@ def write_trials(constants: Any, grid: Any, out: Location) -> list[dict[str, Any
             "params": params,
             NODE_ID: result.metrics.get(NODE_ID),
             NODE_IP: result.metrics.get(NODE_IP),
+            RESTORE: restore_record(result.metrics, NODE_ID),
             "status": "error" if result.error else "finished" if result.metrics.get("done") else "unfinished",
         }
         if row["status"] != "finished" or result.checkpoint is None:
@@ -255,10 +261,12 @@ def write_trials(constants: Any, grid: Any, out: Location) -> list[dict[str, Any
         else:
             (trial_dir / EXPERIMENT_FILE).write_text(json.dumps(exp.model_dump(mode="json"), indent=2))
             wall = float(result.metrics.get("time_total_s", 0.0))
-            keep = {k: row[k] for k in ("trial", "label", "group", "params", NODE_ID, NODE_IP)}
+            keep = {k: row[k] for k in ("trial", "label", "group", "params", NODE_ID, NODE_IP, RESTORE)}
             ckpt = out.uri_for(result.checkpoint.path) if out.uri else result.checkpoint.path
             finish_run(run, trial_dir, local_copy(ckpt), wall, {**keep, "checkpoint": ckpt})
             (trial_dir / TRIAL_FILE).write_text(json.dumps(row, indent=2))
+        if row[RESTORE]:
+            print(restore_line(row["trial"], row[RESTORE]))
         index.append(row)
     (out.local / TRIALS_FILE).write_text(json.dumps(index, indent=2))
     if errors:

@@ -89,9 +89,10 @@ def run_experiment(
     sweep) resolved already; the rest is resolved here first."""
     from ray import tune
 
+    from rllib_office.orchestration.training.faults import RESTORE, failure_config, restore_line, restore_record
     from rllib_office.orchestration.training.loggers import tune_loggers
     from rllib_office.orchestration.training.schedule import checkpoints_to_keep, schedule
-    from rllib_office.orchestration.training.trial import TrainTrial, trial_resources
+    from rllib_office.orchestration.training.trial import NODE_ID, TrainTrial, trial_resources
     from rllib_office.orchestration.training.tune_files import repair_torn_lines
     from rllib_office.ray_setup import init_ray
     from rllib_office.storage import local_copy, location
@@ -103,7 +104,7 @@ def run_experiment(
     local = loc.local
     local.mkdir(parents=True, exist_ok=True)
     saved = local / EXPERIMENT_FILE
-    if saved.exists() and json.loads(saved.read_text()) != exp.model_dump(mode="json"):
+    if saved.exists() and _what_runs(json.loads(saved.read_text())) != _what_runs(exp.model_dump(mode="json")):
         raise ConfigError(f"--out: {loc.ref} holds a run of another config; choose another folder")
     saved.write_text(json.dumps(exp.model_dump(mode="json"), indent=2))
 
@@ -123,7 +124,7 @@ def run_experiment(
         name=exp.name,
         storage_path=storage.tune_path,
         checkpoint_config=tune.CheckpointConfig(checkpoint_at_end=True, num_to_keep=checkpoints_to_keep(exp)),
-        failure_config=tune.FailureConfig(max_failures=0),
+        failure_config=failure_config(exp.max_failures),
         verbose=0,
         callbacks=callbacks,
     )
@@ -138,7 +139,7 @@ def run_experiment(
             tuner = tune.Tuner(trainable, run_config=run_config)
         results = tuner.fit()
     finally:
-        loc.push()  # experiment.json at least, so the URI names its config even if this stops here
+        _push(loc)  # experiment.json at least, so the URI names its config even if this stops here
     result = results[0]
     if result.error:
         raise result.error
@@ -154,10 +155,28 @@ def run_experiment(
     ckpt = ref(result.checkpoint.path)
     wall = float(result.metrics.get("time_total_s", time.time() - start))  # all sessions of a resumed run
     checkpoints = sorted(ref(c.path) for c, _ in result.best_checkpoints) if result.best_checkpoints else []
-    extra = {"checkpoint": ckpt, "checkpoints": checkpoints, "tune_experiment": path.ref}
+    restored = restore_record(result.metrics, NODE_ID)
+    if restored:
+        print(restore_line(exp.name, restored))
+    extra = {"checkpoint": ckpt, "checkpoints": checkpoints, "tune_experiment": path.ref, RESTORE: restored}
     summary = finish_run(run, local, local_copy(ckpt), wall, extra)
-    loc.push()
+    _push(loc)
     return summary
+
+
+def _push(loc: Any) -> None:
+    """The run folder's mirror to its URI; storage that stays away: one line saying what to run."""
+    from rllib_office.storage import StorageUnavailable
+
+    try:
+        loc.push()
+    except StorageUnavailable as exc:  # the checkpoints are in the bucket: the same command writes the tables again
+        raise RunIncomplete(f"{exc}; once it answers, run the same command again to finish") from None
+
+
+def _what_runs(saved: dict[str, Any]) -> dict[str, Any]:
+    """An experiment without its fault policy, which changes no day (a resume keeps Tune's saved one)."""
+    return {k: v for k, v in saved.items() if k != "max_failures"}
 
 
 def _bar_label(exp: Experiment) -> str:

@@ -18,10 +18,12 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict
 from ray import tune
+from ray.train._internal.checkpoint_manager import _TrainingResult
 
 from rllib_office.control.controller import Controller
 from rllib_office.orchestration.config.experiment import Experiment
 from rllib_office.orchestration.config.sweep import PRETRAIN_CHECKPOINT, ResolvedSweep
+from rllib_office.orchestration.training.faults import not_restored, restore_metrics
 from rllib_office.orchestration.training.resolve import ResolvedExperiment, RunInputs
 
 NODE_ID, NODE_IP = "node_id", "node_ip"
@@ -69,6 +71,7 @@ class ExperimentTrial(tune.Trainable):
         node_id = ray.get_runtime_context().get_node_id()  # the node's address as the cluster knows it
         ip = next((n["NodeManagerAddress"] for n in ray.nodes() if n["NodeID"] == node_id), None)
         self.node = {NODE_ID: node_id, NODE_IP: ip}
+        self.restored = not_restored()
 
     def step(self) -> dict[str, Any]:
         result = self.algo.train()
@@ -78,9 +81,20 @@ class ExperimentTrial(tune.Trainable):
         return {
             **result,
             **self.node,
+            **self.restored,
             "done": bool(reached),
             "should_checkpoint": (self.iteration + 1) % every == 0,
         }
+
+    def restore(self, checkpoint_path: Any) -> None:
+        """Tune's restore (a failed trial restarted, or a resumed run), remembered: the results
+        after it name the checkpoint, its iteration and the node that wrote it (faults.py)."""
+        super().restore(checkpoint_path)
+        if isinstance(checkpoint_path, _TrainingResult):
+            ckpt, metrics = checkpoint_path.checkpoint.path, checkpoint_path.metrics or {}
+        else:  # a path or a Checkpoint: no result to read the node from
+            ckpt, metrics = getattr(checkpoint_path, "path", str(checkpoint_path)), {}
+        self.restored = restore_metrics(ckpt, {"training_iteration": self.iteration, **metrics}, NODE_ID)
 
     def save_checkpoint(self, checkpoint_dir: str) -> None:
         self.algo.save_checkpoint(checkpoint_dir)

@@ -1,0 +1,298 @@
+"""Faults a cluster meets, and the sweep finishing through them with every day once:
+
+- a worker node lost mid-sweep: a real two-node Ray on 127.0.0.1 (test_cluster's fixture: a temp
+  dir, token and free ports of its own), the worker node's processes SIGKILLed by pid while a
+  trial runs there; Tune restores that trial from its last checkpoint on the head node;
+- the storage endpoint gone for a while: the moto S3 server (test_storage's fixture) stopped
+  mid-sweep and started again on the same port.
+
+Each compares every trial's day table with an uninterrupted run's, day for day.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import own_session
+import pandas as pd
+import pytest
+import yaml
+from test_cluster import BIN, ROOT, _pids_of, two_nodes  # noqa: F401 (two_nodes: the fixture)
+
+from rllib_office.errors import ConfigError
+from rllib_office.orchestration.config.faults import DEFAULT_MAX_FAILURES
+
+SAC_DAYS, BLACKBOX_DAYS = 60, 40
+CHECKPOINT_EVERY = 1  # iterations: a lost trial restores from its last 10 days at most
+OUTAGE_S = 8.0  # the storage outage the sweep rides out (Tune restarts the trials it failed)
+
+
+def _experiments() -> list[dict]:
+    """SAC smoke and random search, shortened, a checkpoint every iteration (all kept)."""
+    keep = {"checkpoint_every_iterations": CHECKPOINT_EVERY}
+    sac = {"real_days": SAC_DAYS, "learning_starts_days": 20, "eval_every_days": 30, **keep,
+           "checkpoints_to_keep": own_session.KEEP_ALL}  # fmt: skip
+    return [
+        {"config": "online_sac_smoke", "overrides": {"online": sac}},
+        {"config": "random_search_smoke", "overrides": {"blackbox": {"real_days": BLACKBOX_DAYS, **keep}}},
+    ]
+
+
+def _fault_sweep(path: Path, name: str) -> Path:
+    """4 trials: both kinds, 2 seeds each, one trial a node (1 CPU each)."""
+    data = {"name": name, "experiments": _experiments(), "grid": {"seed": [0, 1]}, "max_concurrent_trials": 2,
+            "resources_per_trial": {"cpu": 1}}  # fmt: skip
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def _gcs_address(root: Path) -> str:
+    """The head's GCS address, as `ray start --head` wrote it into its temp dir."""
+    return (root / "head" / "ray_current_cluster").read_text().split()[0]
+
+
+def _last_result(trial_dir: Path) -> dict:
+    from rllib_office.orchestration.training.tune_files import RESULT_FILE, read_results
+
+    results = read_results(trial_dir / RESULT_FILE)
+    return results[-1] if results else {}
+
+
+def test_max_failures_defaults_to_a_cluster_policy_and_is_validated():
+    from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.config.sweep import load_sweep
+
+    assert load_sweep("quickstart").sweep.max_failures == DEFAULT_MAX_FAILURES == 3
+    assert load_experiment("online_sac_smoke").max_failures == DEFAULT_MAX_FAILURES
+    assert load_sweep("quickstart", {"max_failures": 0}).sweep.max_failures == 0
+    with pytest.raises(ConfigError, match=r"max_failures: Input should be greater than or equal to 0"):
+        load_sweep("quickstart", {"max_failures": -1})
+    with pytest.raises(ConfigError, match=r"^experiment 'online_sac_smoke': max_failures: .*integer"):
+        load_experiment("online_sac_smoke", {"max_failures": "often"})
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+def test_a_sweep_that_loses_its_worker_node_finishes_on_the_head_with_every_day_once(two_nodes, tmp_path):  # noqa: F811
+    env, _, root = two_nodes
+    env = {**env, "RAY_ADDRESS": _gcs_address(root)}
+    worker = str(root / "worker")  # every process of the worker node names its temp dir, or descends from one that does
+    cli = [sys.executable, "-m", "rllib_office.cli"]
+
+    out = root / "lost"
+    log = tmp_path / "lost.log"
+    cmd = [*cli, "sweep", str(_fault_sweep(tmp_path / "lost.yaml", "lost")), "--out", str(out)]
+    driver = own_session.start(cmd, env, cwd=ROOT, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+    killed: dict = {}
+    try:
+        # A trial on the worker node (its actor's pid is one of the worker node's processes) past
+        # its second checkpoint: Tune has registered its first by then.
+        deadline = time.time() + 500
+        while driver.poll() is None and time.time() < deadline and not killed:
+            on_worker = _pids_of(worker)
+            for trial_dir in sorted(out.glob("SweepTrial_*")):
+                last = _last_result(trial_dir)
+                running = last.get("pid") in on_worker and not last.get("done")
+                if running and last.get("training_iteration", 0) >= 2 * CHECKPOINT_EVERY:
+                    killed = {"trial": trial_dir.name, "node": last["node_id"], "iteration": last["training_iteration"]}
+                    break
+            time.sleep(0.2)
+        assert killed, log.read_text()[-3000:]
+        for pid in _pids_of(worker):  # the worker node's raylet, its agents and workers (the trial's actor)
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        driver.wait(timeout=600)
+    finally:
+        own_session.kill(driver)
+    text = log.read_text()
+    assert driver.returncode == 0, text[-4000:]
+    assert not _pids_of(worker)
+
+    trials = json.loads((out / "trials.json").read_text())
+    assert len(trials) == 4 and all(t["status"] == "finished" for t in trials), trials
+    lost = next(t for t in trials if t["trial"] == killed["trial"])
+    r = lost["restore"]
+    assert r is not None, (killed, trials)
+    assert r["from_node"] == killed["node"] and r["node"] != killed["node"]  # written on the worker, ended on the head
+    assert r["iteration"] >= 1 and r["checkpoint"] == f"checkpoint_{r['iteration'] - 1:06d}"
+    assert f"{lost['trial']}: restored from {r['checkpoint']}" in text  # the sweep's output says so
+    for t in trials:
+        days = pd.read_parquet(out / t["trial"] / "days.parquet")["day"].tolist()
+        want = SAC_DAYS if t["experiment"].startswith("online_sac") else BLACKBOX_DAYS
+        assert days == list(range(want)), t["trial"]  # each day exactly once
+
+    # The uninterrupted run of each restored trial: `train` of its experiment.json, on the head node.
+    for t in trials:
+        if t["restore"] is None:
+            continue  # it ran through in one go: it is its own uninterrupted run
+        config = tmp_path / f"{t['trial']}.yaml"
+        config.write_text((out / t["trial"] / "experiment.json").read_text())  # JSON is YAML
+        whole = root / "whole" / t["trial"]
+        ref = own_session.run([*cli, "train", str(config), "--out", str(whole)], env, 600)
+        assert ref.returncode == 0, ref.stderr[-3000:]
+        own_session.assert_the_uninterrupted_days(out / t["trial"], whole)  # day for day, bill for bill
+
+    report = subprocess.run([*cli, "report", str(out)], env=env, cwd=ROOT, capture_output=True, text=True,
+                            timeout=300)  # fmt: skip
+    assert report.returncode == 0, report.stderr[-3000:]
+    md = (out / "report" / "results.md").read_text()
+    assert f"- {lost['trial']}: restored from {r['checkpoint']} (written on node {killed['node']})" in md
+
+
+BUCKET = "runs"
+
+
+@pytest.fixture
+def s3_outage(tmp_path):
+    """A moto S3 server on a free loopback port that the test can stop and start again on the same
+    port (moto keeps the buckets in this process); yields (env, stop, start)."""
+    import boto3
+    from moto.server import ThreadedMotoServer
+
+    from rllib_office.storage import STAGE_ENV
+
+    servers = [ThreadedMotoServer(ip_address="127.0.0.1", port=0, verbose=False)]
+    servers[0].start()
+    host, port = servers[0].get_host_and_port()
+    env = {
+        "AWS_ACCESS_KEY_ID": "testing",
+        "AWS_SECRET_ACCESS_KEY": "testing",
+        "AWS_DEFAULT_REGION": "us-east-1",
+        "AWS_ENDPOINT_URL": f"http://{host}:{port}",
+        STAGE_ENV: str(tmp_path / "stage"),
+    }
+    boto3.client("s3", endpoint_url=env["AWS_ENDPOINT_URL"], region_name="us-east-1",
+                 aws_access_key_id="testing", aws_secret_access_key="testing").create_bucket(Bucket=BUCKET)  # fmt: skip
+    up = [True]
+
+    def stop() -> None:
+        servers[-1].stop()
+        up[0] = False
+
+    def start() -> None:
+        servers.append(ThreadedMotoServer(ip_address="127.0.0.1", port=port, verbose=False))
+        servers[-1].start()
+        up[0] = True
+
+    try:
+        yield env, stop, start
+    finally:
+        if up[0]:
+            servers[-1].stop()
+
+
+def _keys(env: dict[str, str], uri: str) -> list[str]:
+    """Every file under a URI, relative to it ([] while the server is down)."""
+    import pyarrow.fs as pafs
+
+    fs = pafs.S3FileSystem(
+        endpoint_override=env["AWS_ENDPOINT_URL"],
+        access_key="testing",
+        secret_key="testing",
+        region="us-east-1",
+        retry_strategy=pafs.AwsStandardS3RetryStrategy(1),
+    )
+    root = uri.removeprefix("s3://")
+    try:
+        infos = fs.get_file_info(pafs.FileSelector(root, recursive=True, allow_not_found=True))
+    except OSError:
+        return []
+    return sorted(i.path[len(root) + 1 :] for i in infos if i.type == pafs.FileType.File)
+
+
+def _storage_sweep(path: Path) -> Path:
+    """Both kinds, one seed, side by side."""
+    data = {"name": "outage", "experiments": _experiments(), "grid": {"seed": [0]}, "max_concurrent_trials": 2}
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def _wait_for(env: dict[str, str], uri: str, part: str, proc: subprocess.Popen, timeout: float = 400) -> None:
+    deadline = time.time() + timeout
+    while proc.poll() is None and time.time() < deadline:
+        if any(part in k for k in _keys(env, uri)):
+            return
+        time.sleep(0.3)
+    raise AssertionError(f"no {part} in {uri} (the sweep {'ended' if proc.poll() is not None else 'is still running'})")
+
+
+def _assert_whole_in_the_bucket(env: dict[str, str], out: str) -> None:
+    """Both trials finished; each trial's tables and summary are in the bucket, every day once;
+    its checkpoints are numbered without a gap, each with the same files as the first."""
+    from rllib_office.storage import local_copy
+
+    keys = _keys(env, out)
+    trials = json.loads(local_copy(f"{out}/trials.json").read_text())
+    assert sorted(t["experiment"] for t in trials) == ["online_sac_smoke",
+                                                     "random_search_smoke"]  # fmt: skip
+    assert all(t["status"] == "finished" for t in trials), trials
+    assert len({k.split("/")[0] for k in keys if k.startswith("SweepTrial_")}) == 2, keys  # no trial twice
+    for t in trials:
+        for name in ("days.parquet", "evals.parquet", "summary.json", "experiment.json", "trial.json"):
+            assert f"{t['trial']}/{name}" in keys, (t["trial"], name)
+        days = pd.read_parquet(local_copy(f"{out}/{t['trial']}/days.parquet"))["day"].tolist()
+        want = SAC_DAYS if t["experiment"] == "online_sac_smoke" else BLACKBOX_DAYS
+        assert days == list(range(want)), t["trial"]  # no day lost, none twice
+        ckpts: dict[str, set[str]] = {}
+        for k in keys:
+            parts = k.split("/")
+            if parts[0] == t["trial"] and parts[1].startswith("checkpoint_"):
+                ckpts.setdefault(parts[1], set()).add("/".join(parts[2:]))
+        names = sorted(ckpts)
+        assert names == [f"checkpoint_{i:06d}" for i in range(len(names))] and len(names) >= 5, names
+        assert all(files == ckpts[names[0]] for files in ckpts.values()), {n: len(f) for n, f in ckpts.items()}
+        summary = json.loads(local_copy(f"{out}/{t['trial']}/summary.json").read_text())
+        assert summary["checkpoint"] == f"{out}/{t['trial']}/{names[-1]}"
+
+
+@pytest.mark.slow
+def test_a_sweep_through_a_storage_outage_of_seconds_finishes_with_everything_in_the_bucket_once(s3_outage, tmp_path):
+    env, stop, start = s3_outage
+    env = {**os.environ, **env, "RAY_ADDRESS": ""}
+    out = f"s3://{BUCKET}/sweeps/outage"
+    cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(_storage_sweep(tmp_path / "s.yaml")),
+           "--out", out, "--num-cpus", "2"]  # fmt: skip
+    log = tmp_path / "sweep.log"
+    proc = own_session.start(cmd, env, cwd=ROOT, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+    try:
+        _wait_for(env, out, "/checkpoint_000002/", proc)
+        stop()
+        time.sleep(OUTAGE_S)
+        start()
+        proc.wait(timeout=600)
+    finally:
+        own_session.kill(proc)
+    text = log.read_text()
+    assert proc.returncode == 0, text[-4000:]
+    _assert_whole_in_the_bucket(env, out)
+
+
+@pytest.mark.slow
+def test_an_outage_past_the_retries_fails_in_one_line_and_resume_completes(s3_outage, tmp_path):
+    env, stop, start = s3_outage
+    env = {**os.environ, **env, "RAY_ADDRESS": "", "RLLIB_OFFICE_STORAGE_RETRY_S": "3"}
+    out = f"s3://{BUCKET}/sweeps/outage"
+    cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(_storage_sweep(tmp_path / "s.yaml")),
+           "--out", out, "--num-cpus", "2"]  # fmt: skip
+    proc = own_session.start(cmd, env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        _wait_for(env, out, "/checkpoint_000002/", proc)
+        stop()  # until the command gives up
+        stdout, stderr = proc.communicate(timeout=600)
+    finally:
+        own_session.kill(proc)
+    assert proc.returncode == 1, stderr[-4000:]
+    last = stderr.strip().splitlines()[-1]
+    assert last.startswith("rllib-office: ") and "--resume" in last and out in last, stderr[-3000:]
+    start()
+    resumed = own_session.run([*cmd, "--resume"], env, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr[-4000:]
+    _assert_whole_in_the_bucket(env, out)
