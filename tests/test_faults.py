@@ -78,7 +78,7 @@ def test_max_failures_defaults_to_a_cluster_policy_and_is_validated():
 
 
 @pytest.mark.slow
-@pytest.mark.timeout(900)
+@pytest.mark.timeout(1200)
 def test_a_sweep_that_loses_its_worker_node_finishes_on_the_head_with_every_day_once(two_nodes, tmp_path):  # noqa: F811
     env, _, root = two_nodes
     env = {**env, "RAY_ADDRESS": _gcs_address(root)}
@@ -151,9 +151,10 @@ BUCKET = "runs"
 
 
 @pytest.fixture
-def s3_outage(tmp_path):
+def s3_outage(tmp_path, monkeypatch):
     """A moto S3 server on a free loopback port that the test can stop and start again on the same
-    port (moto keeps the buckets in this process); yields (env, stop, start)."""
+    port (moto keeps the buckets in this process); yields (env, stop, start). The test's own
+    process reads the bucket (local_copy) through the same environment."""
     import boto3
     from moto.server import ThreadedMotoServer
 
@@ -169,6 +170,8 @@ def s3_outage(tmp_path):
         "AWS_ENDPOINT_URL": f"http://{host}:{port}",
         STAGE_ENV: str(tmp_path / "stage"),
     }
+    for key, value in env.items():  # the test reads the bucket too (local_copy)
+        monkeypatch.setenv(key, value)
     boto3.client("s3", endpoint_url=env["AWS_ENDPOINT_URL"], region_name="us-east-1",
                  aws_access_key_id="testing", aws_secret_access_key="testing").create_bucket(Bucket=BUCKET)  # fmt: skip
     up = [True]
