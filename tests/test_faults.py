@@ -29,6 +29,7 @@ from rllib_office.errors import ConfigError
 from rllib_office.orchestration.config.faults import DEFAULT_MAX_FAILURES
 
 SAC_DAYS, BLACKBOX_DAYS = 60, 40
+DAYS_PER_ITERATION = 10  # both kinds' (tune_configs/experiments/online_sac.yaml, blackbox_protocol.yaml)
 CHECKPOINT_EVERY = 1  # iterations: a lost trial restores from its last 10 days at most
 OUTAGE_S = 8.0  # the storage outage the sweep rides out (Tune restarts the trials it failed)
 
@@ -75,6 +76,68 @@ def test_max_failures_defaults_to_a_cluster_policy_and_is_validated():
         load_sweep("quickstart", {"max_failures": -1})
     with pytest.raises(ConfigError, match=r"^experiment 'online_sac_smoke': max_failures: .*integer"):
         load_experiment("online_sac_smoke", {"max_failures": "often"})
+
+
+def test_a_restore_is_read_from_the_trials_own_result_and_said_in_one_line():
+    from rllib_office.orchestration.training.faults import not_restored, restore_line, restore_metrics, restore_record
+
+    assert restore_record({**not_restored(), "node_id": "b"}, "node_id") is None  # ran through in one go
+    after = restore_metrics("/s/trial/checkpoint_000004", {"training_iteration": 5, "node_id": "a"}, "node_id")
+    record = restore_record({**after, "node_id": "b"}, "node_id")
+    assert record == {"checkpoint": "checkpoint_000004", "iteration": 5, "from_node": "a", "node": "b"}
+    assert restore_line("T", record) == (
+        "T: restored from checkpoint_000004 (written on node a) at iteration 5, finished on node b, another node"
+    )
+
+
+def test_a_checkpoint_with_a_file_missing_in_the_storage_fails_its_save(tmp_path):
+    """pyarrow can drop a failed S3 upload of one file and report the copy done; the trial's save
+    checks the stored checkpoint against what it wrote, so Tune never registers such a one."""
+    import pyarrow.fs as pafs
+
+    from rllib_office.orchestration.training.faults import check_stored, written_files
+
+    local, stored = tmp_path / "local", tmp_path / "stored"
+    for root in (local, stored):
+        (root / "module").mkdir(parents=True)
+        (root / "days.parquet").write_bytes(b"d" * 100)
+        (root / "module" / "state.pkl").write_bytes(b"s" * 10)
+    written = written_files(local)
+    assert written == {"days.parquet": 100, "module/state.pkl": 10}
+    check_stored(pafs.LocalFileSystem(), str(stored), written)
+    (stored / "module" / "state.pkl").write_bytes(b"s" * 5)  # cut short
+    with pytest.raises(OSError, match=r"1 of 2 files did not reach the storage \(\['module/state.pkl'\]\)"):
+        check_stored(pafs.LocalFileSystem(), str(stored), written)
+    (stored / "days.parquet").unlink()
+    with pytest.raises(OSError, match=r"2 of 2 files"):
+        check_stored(pafs.LocalFileSystem(), str(stored), written)
+
+
+def test_storage_that_stays_away_fails_in_one_line_after_the_retry_window(monkeypatch):
+    from rllib_office.storage import RETRY_ENV, StorageUnavailable, retrying
+
+    calls = []
+
+    def down() -> None:
+        calls.append(time.monotonic())
+        raise OSError("AWS Error NETWORK_CONNECTION during PutObject operation:\n curlCode: 7")
+
+    monkeypatch.setenv(RETRY_ENV, "2.5")
+    with pytest.raises(StorageUnavailable, match=r"^s3://b/k: upload failed for 2 s \(AWS Error .* curlCode: 7\)$"):
+        retrying("s3://b/k", "upload", down)
+    assert len(calls) == 2 and calls[1] - calls[0] >= 1.0  # tried again after a pause, then gave up
+    answers = iter([OSError("down"), "up"])
+
+    def flaky() -> str:
+        answer = next(answers)
+        if isinstance(answer, Exception):
+            raise answer
+        return answer
+
+    assert retrying("s3://b/k", "lookup", flaky) == "up"  # an endpoint back within the window: no error
+    monkeypatch.setenv(RETRY_ENV, "soon")
+    with pytest.raises(ConfigError, match=r"RLLIB_OFFICE_STORAGE_RETRY_S: seconds"):
+        retrying("s3://b/k", "upload", down)
 
 
 @pytest.mark.slow
@@ -218,13 +281,33 @@ def _storage_sweep(path: Path) -> Path:
     return path
 
 
-def _wait_for(env: dict[str, str], uri: str, part: str, proc: subprocess.Popen, timeout: float = 400) -> None:
-    deadline = time.time() + timeout
-    while proc.poll() is None and time.time() < deadline:
-        if any(part in k for k in _keys(env, uri)):
-            return
-        time.sleep(0.3)
-    raise AssertionError(f"no {part} in {uri} (the sweep {'ended' if proc.poll() is not None else 'is still running'})")
+RAY_START_TIMED_OUT = "The current node timed out during startup"  # ray/_private/node.py: a fixed 30 s
+
+
+def _started(cmd: list[str], env: dict[str, str], uri: str, log: Path, part: str = "/checkpoint_000002/"):
+    """The command, started, once a file whose key holds `part` is in the bucket (a trial's third
+    checkpoint). On a loaded machine Ray's own start can miss its fixed 30 s before anything is
+    written: such a start is tried again, up to 3 times."""
+    for _ in range(3):
+        proc = own_session.start(cmd, env, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=open(log, "w"))
+        deadline = time.time() + 400
+        while proc.poll() is None and time.time() < deadline:
+            if any(part in k for k in _keys(env, uri)):
+                return proc
+            time.sleep(0.3)
+        own_session.kill(proc)
+        if RAY_START_TIMED_OUT not in log.read_text():
+            break
+    raise AssertionError(f"no {part} in {uri}: {log.read_text()[-3000:]}")
+
+
+def _run(cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.CompletedProcess:
+    """own_session.run, tried again where Ray's own start missed its 30 s (as `_started`)."""
+    for _ in range(3):
+        done = own_session.run(cmd, env, timeout=timeout)
+        if done.returncode == 0 or RAY_START_TIMED_OUT not in done.stderr:
+            break
+    return done
 
 
 def _assert_whole_in_the_bucket(env: dict[str, str], out: str) -> None:
@@ -250,8 +333,10 @@ def _assert_whole_in_the_bucket(env: dict[str, str], out: str) -> None:
             if parts[0] == t["trial"] and parts[1].startswith("checkpoint_"):
                 ckpts.setdefault(parts[1], set()).add("/".join(parts[2:]))
         names = sorted(ckpts)
-        assert names == [f"checkpoint_{i:06d}" for i in range(len(names))] and len(names) >= 5, names
-        assert all(files == ckpts[names[0]] for files in ckpts.values()), {n: len(f) for n, f in ckpts.items()}
+        assert names == [f"checkpoint_{i:06d}" for i in range(want // DAYS_PER_ITERATION)], names  # one an iteration
+        whole = set.union(*ckpts.values())
+        missing = {n: sorted(whole - f) for n, f in ckpts.items() if f != whole}
+        assert not missing, f"{t['trial']}: checkpoints missing files in the bucket: {missing}"
         summary = json.loads(local_copy(f"{out}/{t['trial']}/summary.json").read_text())
         assert summary["checkpoint"] == f"{out}/{t['trial']}/{names[-1]}"
 
@@ -264,9 +349,8 @@ def test_a_sweep_through_a_storage_outage_of_seconds_finishes_with_everything_in
     cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(_storage_sweep(tmp_path / "s.yaml")),
            "--out", out, "--num-cpus", "2"]  # fmt: skip
     log = tmp_path / "sweep.log"
-    proc = own_session.start(cmd, env, cwd=ROOT, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+    proc = _started(cmd, env, out, log)
     try:
-        _wait_for(env, out, "/checkpoint_000002/", proc)
         stop()
         time.sleep(OUTAGE_S)
         start()
@@ -285,17 +369,18 @@ def test_an_outage_past_the_retries_fails_in_one_line_and_resume_completes(s3_ou
     out = f"s3://{BUCKET}/sweeps/outage"
     cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(_storage_sweep(tmp_path / "s.yaml")),
            "--out", out, "--num-cpus", "2"]  # fmt: skip
-    proc = own_session.start(cmd, env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    log = tmp_path / "stderr.log"
+    proc = _started(cmd, env, out, log)
     try:
-        _wait_for(env, out, "/checkpoint_000002/", proc)
         stop()  # until the command gives up
-        stdout, stderr = proc.communicate(timeout=600)
+        proc.wait(timeout=600)
     finally:
         own_session.kill(proc)
+    stderr = log.read_text()
     assert proc.returncode == 1, stderr[-4000:]
-    last = stderr.strip().splitlines()[-1]
-    assert last.startswith("rllib-office: ") and "--resume" in last and out in last, stderr[-3000:]
+    said = [line for line in stderr.splitlines() if line.startswith("rllib-office: ")]
+    assert len(said) == 1 and "--resume" in said[0] and out in said[0], stderr[-3000:]  # one line: what to run
     start()
-    resumed = own_session.run([*cmd, "--resume"], env, timeout=600)
+    resumed = _run([*cmd, "--resume"], env, timeout=600)
     assert resumed.returncode == 0, resumed.stderr[-4000:]
     _assert_whole_in_the_bucket(env, out)

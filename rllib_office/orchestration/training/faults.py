@@ -13,6 +13,7 @@ results (the last one a trial reported), never from guesses at file times.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 from rllib_office.storage import base_name
@@ -67,3 +68,24 @@ def failure_config(max_failures: int):
     from ray import tune
 
     return tune.FailureConfig(max_failures=max_failures)
+
+
+def written_files(folder: str | Path) -> dict[str, int]:
+    """Every file of a checkpoint as the trial wrote it: relative path -> size."""
+    root = Path(folder)
+    return {p.relative_to(root).as_posix(): p.stat().st_size for p in root.rglob("*") if p.is_file()}
+
+
+def check_stored(fs: Any, path: str, written: dict[str, int]) -> None:
+    """Raise OSError unless the storage (a pyarrow filesystem) holds every written file of the
+    checkpoint at `path`, at its size."""
+    import pyarrow.fs as pafs
+
+    root = path.rstrip("/")
+    infos = fs.get_file_info(pafs.FileSelector(root, recursive=True, allow_not_found=True))
+    stored = {i.path[len(root) :].lstrip("/"): i.size for i in infos if i.type == pafs.FileType.File}
+    missing = sorted(k for k, size in written.items() if stored.get(k) != size)
+    if missing:
+        raise OSError(
+            f"checkpoint {path}: {len(missing)} of {len(written)} files did not reach the storage ({missing[:3]})"
+        )

@@ -23,7 +23,7 @@ from ray.train._internal.checkpoint_manager import _TrainingResult
 from rllib_office.control.controller import Controller
 from rllib_office.orchestration.config.experiment import Experiment
 from rllib_office.orchestration.config.sweep import PRETRAIN_CHECKPOINT, ResolvedSweep
-from rllib_office.orchestration.training.faults import not_restored, restore_metrics
+from rllib_office.orchestration.training.faults import check_stored, not_restored, restore_metrics, written_files
 from rllib_office.orchestration.training.resolve import ResolvedExperiment, RunInputs
 
 NODE_ID, NODE_IP = "node_id", "node_ip"
@@ -98,6 +98,16 @@ class ExperimentTrial(tune.Trainable):
 
     def save_checkpoint(self, checkpoint_dir: str) -> None:
         self.algo.save_checkpoint(checkpoint_dir)
+        self.written = written_files(checkpoint_dir)
+
+    def save(self, checkpoint_dir: str | None = None) -> _TrainingResult:
+        """Tune's save, then a check that every file of the checkpoint reached the storage.
+        pyarrow can drop a failed S3 upload of a file ("Error ignored when destroying file")
+        and report the copy done, so Tune would register a checkpoint with a file missing; an
+        error here fails the trial instead, and Tune restarts it from its previous checkpoint."""
+        result = super().save(checkpoint_dir)
+        check_stored(result.checkpoint.filesystem, result.checkpoint.path, getattr(self, "written", {}))
+        return result
 
     def load_checkpoint(self, checkpoint_dir: str) -> None:
         self.algo.load_checkpoint(checkpoint_dir)
