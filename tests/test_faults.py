@@ -289,7 +289,7 @@ def _started(cmd: list[str], env: dict[str, str], uri: str, log: Path, part: str
     checkpoint). On a loaded machine Ray's own start can miss its fixed 30 s before anything is
     written: such a start is tried again, up to 3 times."""
     for _ in range(3):
-        proc = own_session.start(cmd, env, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=open(log, "w"))
+        proc = own_session.start(cmd, env, cwd=ROOT, stdout=open(log, "w"), stderr=subprocess.STDOUT)
         deadline = time.time() + 400
         while proc.poll() is None and time.time() < deadline:
             if any(part in k for k in _keys(env, uri)):
@@ -359,6 +359,7 @@ def test_a_sweep_through_a_storage_outage_of_seconds_finishes_with_everything_in
         own_session.kill(proc)
     text = log.read_text()
     assert proc.returncode == 0, text[-4000:]
+    assert "NETWORK_CONNECTION" in text  # the sweep met the outage (a checkpoint's upload, Tune's state)
     _assert_whole_in_the_bucket(env, out)
 
 
@@ -369,17 +370,17 @@ def test_an_outage_past_the_retries_fails_in_one_line_and_resume_completes(s3_ou
     out = f"s3://{BUCKET}/sweeps/outage"
     cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(_storage_sweep(tmp_path / "s.yaml")),
            "--out", out, "--num-cpus", "2"]  # fmt: skip
-    log = tmp_path / "stderr.log"
+    log = tmp_path / "sweep.log"
     proc = _started(cmd, env, out, log)
     try:
         stop()  # until the command gives up
         proc.wait(timeout=600)
     finally:
         own_session.kill(proc)
-    stderr = log.read_text()
-    assert proc.returncode == 1, stderr[-4000:]
-    said = [line for line in stderr.splitlines() if line.startswith("rllib-office: ")]
-    assert len(said) == 1 and "--resume" in said[0] and out in said[0], stderr[-3000:]  # one line: what to run
+    text = log.read_text()
+    assert proc.returncode == 1, text[-4000:]
+    said = [line for line in text.splitlines() if line.startswith("rllib-office: ")]
+    assert len(said) == 1 and "--resume" in said[0] and out in said[0], text[-3000:]  # one line: what to run
     start()
     resumed = _run([*cmd, "--resume"], env, timeout=600)
     assert resumed.returncode == 0, resumed.stderr[-4000:]
