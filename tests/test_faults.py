@@ -342,6 +342,7 @@ def _assert_whole_in_the_bucket(env: dict[str, str], out: str) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(900)
 def test_a_sweep_through_a_storage_outage_of_seconds_finishes_with_everything_in_the_bucket_once(s3_outage, tmp_path):
     env, stop, start = s3_outage
     env = {**os.environ, **env, "RAY_ADDRESS": ""}
@@ -364,6 +365,7 @@ def test_a_sweep_through_a_storage_outage_of_seconds_finishes_with_everything_in
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1200)
 def test_an_outage_past_the_retries_fails_in_one_line_and_resume_completes(s3_outage, tmp_path):
     env, stop, start = s3_outage
     env = {**os.environ, **env, "RAY_ADDRESS": "", "RLLIB_OFFICE_STORAGE_RETRY_S": "3"}
