@@ -313,8 +313,11 @@ def _run(cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.Comp
 def _assert_whole_in_the_bucket(env: dict[str, str], out: str) -> None:
     """Both trials finished; each trial's tables and summary are in the bucket, every day once;
     its checkpoints are numbered without a gap, each with the same files as the first."""
-    from rllib_office.storage import local_copy
+    import shutil
 
+    from rllib_office.storage import STAGE_ENV, local_copy
+
+    shutil.rmtree(env[STAGE_ENV], ignore_errors=True)  # read the bucket, not this machine's mirror of it
     keys = _keys(env, out)
     trials = json.loads(local_copy(f"{out}/trials.json").read_text())
     assert sorted(t["experiment"] for t in trials) == ["online_sac_smoke",
