@@ -267,12 +267,13 @@ def data_days_markdown(trials: list[Trial]) -> list[str]:
 
 def restores_markdown(trials: list[Trial]) -> list[str]:
     """The trials Tune restored from a checkpoint (a lost node, a failed upload, a resume), as
-    each reported it (summary.json's `restore`, from the trial's last result); none: one line."""
+    each reported it (summary.json's `restore`, from the trial's last result); nothing when every
+    trial ran through in one go (so a fault-free sweep's report is as it was)."""
     from rllib_office.orchestration.training.faults import RESTORE, restore_line
 
     restored = [t for t in trials if t.summary.get(RESTORE)]
     if not restored:
-        return ["", "Restores: no trial was restored from a checkpoint (each ran through in one go)."]
+        return []
     lines = ["", f"Restores: {len(restored)} of {len(trials)} trials were restored from a checkpoint "
              "(a lost node, a failed upload or a resume), each as its last result says:", ""]  # fmt: skip
     for t in restored:
