@@ -123,11 +123,14 @@ def dataset_generate(
     num_cpus: int | None = typer.Option(None, "--num-cpus", help="CPUs for Ray (default: all)."),
 ) -> None:
     """Simulate the config's days as Ray tasks and publish the dataset at --out when complete."""
+    from rllib_office.data.config import load_dataset_config
     from rllib_office.data.generate import generate_dataset
     from rllib_office.data.locate import dataset_location, dataset_name
     from rllib_office.storage import is_uri
 
     if out is None and dataset_name(config) is None:
+        if not config.endswith((".yaml", ".yml")):
+            load_dataset_config(config)  # an unknown name: one line naming the close or all shipped ones
         raise ConfigError(f"--out: needed for {config!r}, which is not a shipped dataset config's name")
     out = out or str(dataset_location(config))
     overrides = {} if seed is None else {"seed": seed}

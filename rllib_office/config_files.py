@@ -8,6 +8,7 @@ every parameter has one home.
 from __future__ import annotations
 
 import copy
+import difflib
 from pathlib import Path
 from typing import Any
 
@@ -39,10 +40,19 @@ def config_path(name: str | Path, folder: Path, kind: str, noun: str = "name", b
         return path.resolve()
     shipped = folder / f"{name}.yaml"
     if not shipped.exists():
-        available = ", ".join(sorted(p.stem for p in folder.glob("*.yaml")))
-        missing = f"{shipped.name} does not exist"
-        raise ConfigError(f"{kind}: unknown {noun} {str(name)!r} ({missing}); available: {available}")
+        hint = _suggest(name, folder)
+        raise ConfigError(f"{kind}: unknown {noun} {str(name)!r} ({shipped.name} does not exist); {hint}")
     return shipped
+
+
+def _suggest(name: str | Path, folder: Path) -> str:
+    """What to say after an unknown name: the close shipped names when there are some (a
+    typo), else every one (a newcomer finding out what exists)."""
+    names = sorted(p.stem for p in folder.glob("*.yaml"))
+    close = difflib.get_close_matches(str(name), names, n=3, cutoff=0.75)
+    if close:
+        return "did you mean " + " or ".join(repr(c) for c in close) + f"? (all {len(names)} in {folder.name}/)"
+    return "available: " + ", ".join(names)
 
 
 def nested(dotted: dict[str, Any]) -> dict[str, Any]:

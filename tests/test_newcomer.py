@@ -63,6 +63,13 @@ MISTAKES = [
     ("sweep --num-cpus 0", ["sweep", "two_stage_smoke", "--num-cpus", "0"], "--num-cpus"),
     ("empty loguniform", ["sweep", "two_stage_smoke", "--set", "sample={sac.actor_lr: {loguniform: [0, 1]}}"], "> 0"),
     ("unknown dataset config", ["dataset", "generate", "smok"], "unknown name 'smok'"),
+    ("misspelled experiment", ["train", "online_sac_smok"], "did you mean 'online_sac_smoke'"),
+    ("misspelled sweep", ["sweep", "paper_figur"], "did you mean 'paper_figure'"),
+    (
+        "best without its pretraining",
+        ["train", "best", "--set", "init_from={missing_run}"],
+        "make it with `rllib-office train pretrain_sac --out {missing_run}`",
+    ),
 ]
 
 
@@ -78,7 +85,12 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
     monkeypatch.chdir(ROOT)
     out = tmp_path / "out"
     torn = _damaged_metadata(tmp_path)
-    args = [a.replace("{damaged}", str(damaged_dataset)).replace("{torn}", str(torn)) for a in args]
+    missing_run = str(tmp_path / "pretrain_sac")  # named for the shipped experiment that makes it
+    args = [
+        a.replace("{damaged}", str(damaged_dataset)).replace("{torn}", str(torn)).replace("{missing_run}", missing_run)
+        for a in args
+    ]
+    says = says.replace("{missing_run}", missing_run)
     result = CliRunner().invoke(app, [*args, "--out", str(out)])
     assert result.exit_code == 2, (what, result.output, result.exception)
     lines = result.stderr.strip().splitlines()
@@ -86,6 +98,17 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
     assert says in lines[0], lines[0]
     assert not out.exists(), f"{what}: wrote into --out"
     assert not started, f"{what}: Ray started"  # (another test's Ray may be up in this process)
+
+
+def test_an_unknown_dataset_name_without_out_lists_the_names(monkeypatch):
+    """`dataset generate NAME` without --out: a typo gets the close names, anything else all of them
+    (not "--out: needed"), before Ray starts."""
+    monkeypatch.chdir(ROOT)
+    typo = CliRunner().invoke(app, ["dataset", "generate", "smok"])
+    assert typo.exit_code == 2 and "did you mean 'smoke'?" in typo.stderr, typo.stderr
+    unknown = CliRunner().invoke(app, ["dataset", "generate", "nothing-like-it"])
+    assert unknown.exit_code == 2 and "available: paper, quickstart" in unknown.stderr, unknown.stderr
+    assert "--out: needed" not in unknown.stderr
 
 
 def test_named_datasets_live_in_one_place(tmp_path, monkeypatch):

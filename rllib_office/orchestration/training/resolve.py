@@ -160,6 +160,20 @@ def final_checkpoint(run: str | Path, field: str = "run") -> Path:
     return local_checkpoint(final_checkpoint_ref(run, field))
 
 
+def _make_it(run_dir: Path) -> str:
+    """The command that makes a missing run, where its folder is named for a shipped experiment
+    (`results/pretrain_sac` <- `pretrain_sac.yaml`), else the plain advice."""
+    from rllib_office.paths import EXPERIMENT_DIR
+
+    if not (EXPERIMENT_DIR / f"{run_dir.name}.yaml").exists():
+        return "train it first"
+    try:
+        out = run_dir.relative_to(Path.cwd())
+    except ValueError:
+        out = run_dir
+    return f"make it with `rllib-office train {run_dir.name} --out {out}`"
+
+
 def local_checkpoint(ref: str | Path) -> Path:
     """A checkpoint found by `final_checkpoint_ref` on this machine: a path as it is, a URI
     copied to this node first (rllib_office.storage.local_copy), as a trial loads it."""
@@ -190,7 +204,7 @@ def final_checkpoint_ref(run: str | Path, field: str = "run") -> str | Path:
         return run_dir
     summary = run_dir / SUMMARY
     if not summary.exists():
-        raise ConfigError(f"{field}: {str(run_dir)!r} is not a finished run (no {SUMMARY}); train it first")
+        raise ConfigError(f"{field}: {str(run_dir)!r} is not a finished run (no {SUMMARY}); {_make_it(run_dir)}")
     named = json.loads(summary.read_text())["checkpoint"]
     if is_uri(named):  # a run trained into a URI and pulled here: its checkpoint stays there
         return final_checkpoint_ref(named, field)
