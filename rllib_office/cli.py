@@ -68,7 +68,12 @@ def checked_cpus(num_cpus: int | None) -> int | None:
 @app.command()
 @user_errors
 def baselines(
-    scenario: list[str] = typer.Option(["paper"], "--scenario", "-s", help="Scenario name or YAML path."),
+    scenario: list[str] = typer.Option(
+        ["officelearn-2021", "paper"],
+        "--scenario",
+        "-s",
+        help="Scenario name or YAML path (repeat for several; default: the learning office, then the paper's).",
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print a JSON object instead of a table."),
 ) -> None:
     """TOU, Flat and Oracle: $/day, $/yr (Social Game included), kWh/day, kg CO2/yr."""

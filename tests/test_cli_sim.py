@@ -30,3 +30,13 @@ def test_bad_scenario_is_one_line_and_exit_2():
     assert out.stderr.strip().count("\n") == 0
     assert "unknown scenario 'nope'" in out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_baselines_lists_the_learning_office_first_and_says_why_the_papers_oracle_is_tou():
+    out = run("baselines")
+    assert out.returncode == 0, out.stderr
+    first, second = out.stdout.split("\n\n")[:2]
+    assert first.startswith("scenario officelearn-2021") and second.startswith("scenario paper"), out.stdout
+    assert "oracle = TOU" not in first  # the learning office's oracle is $41.97/day against TOU's $75.88
+    assert "oracle = TOU: curtail_shift workers follow only the points' order" in second
+    assert max(len(line) for line in out.stdout.splitlines()) <= 100

@@ -5,6 +5,17 @@ from __future__ import annotations
 from rllib_office.sim.baselines import BaselineResult
 from rllib_office.sim.scenario import Scenario
 
+TIE_USD_PER_DAY = 0.005  # an oracle within half a cent a day of TOU is TOU's cost, printed the same
+
+
+def _why_tou_is_optimal(scenario: Scenario) -> str:
+    """The one line a newcomer needs when the oracle's row repeats TOU's (the `paper` office)."""
+    from rllib_office.sim.responses import ORDER_ONLY
+
+    if scenario.response in ORDER_ONLY:
+        return f"oracle = TOU: {scenario.response} workers follow only the points' order, and TOU's is the cheapest"
+    return "oracle = TOU: the search found no points cheaper than TOU's on this office."
+
 
 def baselines_table(scenario: Scenario, results: dict[str, BaselineResult]) -> str:
     """One scenario's baselines, a row each; the oracle's search method below."""
@@ -30,6 +41,9 @@ def baselines_table(scenario: Scenario, results: dict[str, BaselineResult]) -> s
             )
         if oracle.points:
             lines.append("oracle points: [" + ", ".join(f"{p:.2f}" for p in oracle.points) + "]")
+        tou = results.get("tou")
+        if tou is not None and oracle.usd_per_day > tou.usd_per_day - TIE_USD_PER_DAY:
+            lines.append(_why_tou_is_optimal(scenario))
     if noisy:
         lines.append(
             "$/day etc.: the expected day (exact); realized: the mean ± standard error of "
@@ -38,9 +52,8 @@ def baselines_table(scenario: Scenario, results: dict[str, BaselineResult]) -> s
     if oracle is not None and "per_profile" in oracle.search:
         lines += _profiles_table(oracle.search["per_profile"], results)
     lines.append(
-        f"$/yr: {scenario.business_days_per_year} business days; the Social Game's "
-        f"${scenario.social_game_usd_per_year:,.0f}/yr for TOU and Oracle, not Flat "
-        f"(source: {scenario.source})."
+        f"$/yr: {scenario.business_days_per_year} business days + the Social Game's "
+        f"${scenario.social_game_usd_per_year:,.0f}/yr (not Flat's); source: {scenario.source}"
     )
     return "\n".join(lines) + "\n"
 
