@@ -189,14 +189,13 @@ def train(
     """Run one experiment (a Ray Tune run of one trial) and write its tables and summary."""
     from rllib_office.config_files import parse_sets
     from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.report.terminal import run_summary_text
     from rllib_office.orchestration.training.train import run_experiment
 
     num_cpus = checked_cpus(num_cpus)
     exp = load_experiment(config, parse_sets(set_))
     summary = run_experiment(exp, out, num_cpus=num_cpus, tensorboard=tensorboard)
-    keys = ("real_days", "simulated_days", "data_cost_days", "final_usd_per_year", "eval_final_usd_per_year")
-    typer.echo(json.dumps({k: summary.get(k) for k in keys}))
-    typer.echo(f"tables and summary in {out}")
+    typer.echo(run_summary_text(summary, out))
 
 
 @bench_app.command("learner")
@@ -347,18 +346,25 @@ def ls_trials(
 @app.command()
 @user_errors
 def report(
-    experiment_dir: str = typer.Argument(..., help="A sweep folder or storage URI (rllib-office sweep --out)."),
+    experiment_dir: str = typer.Argument(
+        ..., help="A sweep folder (rllib-office sweep --out), a run folder (rllib-office train --out) or a storage URI."
+    ),
 ) -> None:
-    """The sweep's figures: cost against real days (PNG) and results.md beside the paper's figures."""
+    """Figures and results.md in DIR/report: cost_vs_real_days.png, policy_vs_real_days.png and
+    cost_first_1000_days.png (each seed thin, the mean bold), the full table beside the paper's
+    figures; the terminal gets the table's main columns."""
     from rllib_office.orchestration.report.build import build_report
+    from rllib_office.orchestration.report.terminal import results_table
     from rllib_office.storage import location
 
     loc = location(experiment_dir)
     loc.pull()  # a URI's tables (no checkpoints) into this machine's mirror; the report goes back
     out = build_report(loc.local)
     loc.push(sub=out.name)
-    typer.echo((out / "results.md").read_text())
-    typer.echo(f"report in {loc.child(out.name).ref}")
+    typer.echo(results_table(json.loads((out / "results.json").read_text())))
+    where = loc.child(out.name).ref
+    typer.echo(f"every column, the savings and the paper's figures: {where}/results.md")
+    typer.echo(f"figures: {where}/*.png")
 
 
 @app.command()

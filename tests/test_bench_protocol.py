@@ -3,9 +3,13 @@ reference: if it did other work, the ratio would mean nothing). No timing is ass
 
 from __future__ import annotations
 
+import pytest
+
 from rllib_office.orchestration.bench.protocol import torch_protocol
 from rllib_office.orchestration.config.experiment import load_experiment
 from rllib_office.paths import CONFIG_DIR
+
+pytestmark = pytest.mark.slow  # each test runs the SAC protocol or the torch reference for hundreds of days
 
 
 def test_torch_protocol_deploys_the_days_and_takes_the_suites_updates():

@@ -48,6 +48,7 @@ def _same(a: pd.DataFrame, b: pd.DataFrame) -> bool:
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", list(SHORT))
 def test_each_optimizer_is_reproducible_per_seed(kind):
     a, b = _days(kind, SHORT[kind]), _days(kind, SHORT[kind])
@@ -110,6 +111,7 @@ def test_incumbent_needs_its_rechecks_and_commit_deploys_it():
     assert max(pts.count(p) for p in set(pts)) > 10  # the incumbent, on the commit days
 
 
+@pytest.mark.slow
 def test_short_cmaes_run_finds_points_that_beat_tou():
     """Told each day's bill, CMA-ES moves away from TOU towards cheaper days: its best day and its
     last 100 deployed days beat TOU (uninformed search around TOU deploys worse than TOU)."""
@@ -126,6 +128,7 @@ def _checkpoint_known_to_tune(run: Path) -> bool:
     return len(checkpoints) >= 2 and max(s.stat().st_mtime for s in states) > checkpoints[1].stat().st_mtime
 
 
+@pytest.mark.slow
 def test_resume_after_kill_gives_the_uninterrupted_days(tmp_path):
     """`rllib-office train` killed (SIGKILL) and run again: the days are those of one unbroken run."""
     run = tmp_path / "run"
@@ -288,6 +291,7 @@ def _best_on_a_bowl(kind: str, seed: int, candidates: int, overrides: dict) -> f
     ("kind", "candidates", "overrides", "seeds"),
     [("gp", 25, {"gp": {"n_startup_trials": 5}}, (0, 1)), ("tpe", 60, {"tpe": {"n_startup_trials": 10}}, (0, 1, 2))],
 )
+@pytest.mark.slow
 def test_gp_and_tpe_each_beat_random_search_in_as_many_candidates(kind, candidates, overrides, seeds):
     """GP and TPE are what their names say: on a bowl each finds a clearly lower value than random
     search in the same number of candidates, in every seed (a kind served by random search ties

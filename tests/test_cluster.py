@@ -130,6 +130,7 @@ def two_nodes():
         shutil.rmtree(root, ignore_errors=True)
 
 
+@pytest.mark.slow
 def test_smoke_sweep_submitted_as_a_job_runs_on_both_nodes_then_both_stop(ray_session, two_nodes):
     env, dash, root = two_nodes
     sweep = root / "sweep.yaml"

@@ -120,6 +120,7 @@ def test_sac_is_built_through_the_registry_as_a_controller(ray_session):
         controller.stop()
 
 
+@pytest.mark.slow
 def test_only_dagger_with_random_data_days_has_their_account_among_its_scores():
     dagger = load_experiment(EXPERIMENTS / "dagger_sac_smoke.yaml")
     tou = all_baselines(dagger.office)["tou"].usd_per_day

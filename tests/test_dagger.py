@@ -52,6 +52,7 @@ def dagger_run(ray_session, tmp_path_factory) -> tuple[Experiment, Path, dict]:
     return exp, out, run_experiment(exp, out, progress=False)
 
 
+@pytest.mark.slow
 def test_dagger_samples_exactly_the_schedules_days(dagger_run):
     exp, run, summary = dagger_run
     data_days, per = exp.planning_model_config().data_days, exp.online.days_per_iteration
@@ -79,6 +80,7 @@ def test_dagger_samples_exactly_the_schedules_days(dagger_run):
     assert summary["planning_model"]["data_days"] == data_days
 
 
+@pytest.mark.slow
 def test_two_stage_blends_from_its_own_data_days(ray_session, tmp_path):
     exp = load_experiment(EXPERIMENTS / "two_stage_dagger_sac_smoke.yaml", {"online": {"real_days": 150}})
     summary = run_experiment(exp, tmp_path / "run", progress=False)
@@ -94,6 +96,7 @@ def test_two_stage_blends_from_its_own_data_days(ray_session, tmp_path):
     assert not np.allclose(np.stack(days["points"][:data_days]), tou_points(load_scenario(exp.scenario)))
 
 
+@pytest.mark.slow
 def test_offline_dagger_starts_from_given_weights(dagger_run, tmp_path):
     _, weights_run, weights_summary = dagger_run  # any finished run's final weights serve as "pretrained"
     exp = load_experiment(
@@ -106,6 +109,7 @@ def test_offline_dagger_starts_from_given_weights(dagger_run, tmp_path):
     assert summary["simulated_days"] == planning + weights_summary["simulated_days"]
 
 
+@pytest.mark.slow
 def test_resume_after_kill_continues_the_schedule(dagger_run, tmp_path):
     """`rllib-office train` of the smoke, killed (SIGKILL) after its second checkpoint and run
     again: restored, it goes on with the schedule and deploys the uninterrupted run's days (the
@@ -149,6 +153,7 @@ def test_bad_dagger_config_fails_in_one_line_before_ray(name, overrides, field):
     assert field in str(exc.value) and "\n" not in str(exc.value)
 
 
+@pytest.mark.slow
 def test_warm_up_counts_the_real_days_sac_deployed_only(dagger_run):
     """Learning starts once SAC itself has deployed `learning_starts_days` real days, as Online
     SAC does: neither the planning days in the buffer nor the data days billed as TOU count."""
@@ -160,6 +165,7 @@ def test_warm_up_counts_the_real_days_sac_deployed_only(dagger_run):
     assert all(trained[first - 1 :])
 
 
+@pytest.mark.slow
 def test_data_days_are_accounted_as_billed_and_as_they_really_cost(dagger_run):
     """DAgger's random data days are billed as TOU in the day table (the paper's assumption); the
     summary also carries what their random points really cost on the target office."""

@@ -6,9 +6,12 @@ import json
 
 import numpy as np
 import pyarrow.parquet as pq
+import pytest
 
 from rllib_office.data.generate import generate_dataset
 from rllib_office.data.validate import validate_dataset
+
+pytestmark = pytest.mark.slow  # a pretraining on a generated dataset
 
 SMALL = {"transitions": 150, "days_per_variant": 50, "variants_per_shard": 3, "rows_per_file": 150}
 

@@ -25,6 +25,7 @@ def test_results_are_kept():
     assert KEPT, "docs/results/ keeps no run"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kept", KEPT, ids=[p.name for p in KEPT])
 def test_the_kept_tables_regenerate_the_committed_report(kept, tmp_path):
     copy = tmp_path / kept.name

@@ -12,6 +12,9 @@ import time
 from pathlib import Path
 
 import pandas as pd
+import pytest
+
+pytestmark = pytest.mark.slow  # a sweep interrupted by Ctrl-C and resumed
 
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiments"
 

@@ -69,6 +69,18 @@ def trained(ray_session, tmp_path_factory):
     algo.stop()
 
 
+def test_an_algorithm_built_outside_tune_writes_nothing_to_ray_results(ray_session):
+    """Every trial builds its SAC inside its trainable, where Ray's Trainable would give it an
+    empty folder in ~/ray_results: the suite's is a temporary folder, gone when it stops."""
+    from ray.train.constants import DEFAULT_STORAGE_PATH
+
+    algo = algorithm_config(_experiment()).build_algo()
+    logdir = Path(algo.logdir)
+    assert Path(DEFAULT_STORAGE_PATH) not in logdir.parents and logdir.is_dir()
+    algo.stop()
+    assert not logdir.exists()
+
+
 def test_targets_follow_every_gradient_step_on_multi_day_episodes(ray_session):
     """After K minibatches in one update call, each target is the polyak recursion over the K
     critics: t_k = (1 - tau) t_{k-1} + tau q_k (not one step with q_K, RLlib's once per call)."""

@@ -28,6 +28,8 @@ from rllib_office.orchestration.training.algo_config import algorithm_config
 from rllib_office.rl.replay import learner_batch
 from rllib_office.sim.env import OfficeEnv
 
+pytestmark = pytest.mark.slow  # SAC trained until its cost falls
+
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiments"
 TINY_OFFICE = {"response": "linear", "reward": "log_cost", "people": 1}
 UPDATES, BATCH, DATA_DAYS = 200, 64, 1000

@@ -227,6 +227,7 @@ def test_restored_state_continues_bit_for_bit(tmp_path):
     assert not _same(whole.iloc[: len(other)], other)
 
 
+@pytest.mark.slow
 def test_resume_after_kill_gives_the_uninterrupted_days(tmp_path):
     """`rllib-office train` killed (SIGKILL) and run again: the days are those of one unbroken run."""
     run = tmp_path / "run"

@@ -181,6 +181,7 @@ def reverse_run(ray_session, tmp_path_factory) -> tuple[Experiment, Path, dict]:
     return exp, out, run_experiment(exp, out, progress=False)
 
 
+@pytest.mark.slow
 def test_reverse_dagger_follows_the_schedule_from_its_tracked_error(reverse_run):
     exp, run, summary = reverse_run
     _check_schedule_and_ensemble(exp, run)
@@ -193,6 +194,7 @@ def test_reverse_dagger_follows_the_schedule_from_its_tracked_error(reverse_run)
     assert "data_days_account" not in summary  # no data days outside SAC: its data cost is its own days
 
 
+@pytest.mark.slow
 def test_offline_reverse_dagger_starts_from_given_weights(reverse_run, tmp_path):
     from rllib_office.orchestration.training.train import run_experiment
 
@@ -207,6 +209,7 @@ def test_offline_reverse_dagger_starts_from_given_weights(reverse_run, tmp_path)
     assert summary["simulated_days"] == summary["planning_days"] + weights_summary["simulated_days"]
 
 
+@pytest.mark.slow
 def test_disagreement_filter_drops_planning_days(ray_session, tmp_path):
     """With a tiny threshold every planning day is dropped and counted, none reaches the buffer."""
     from rllib_office.orchestration.training.train import run_experiment
@@ -277,6 +280,7 @@ def _check_bounds_against_tou(exp: Experiment, run: Path) -> int:
     return checked
 
 
+@pytest.mark.slow
 def test_screened_exploration_deploys_only_candidates_that_pass(ray_session, tmp_path):
     from rllib_office.orchestration.training.train import run_experiment
 
@@ -287,6 +291,7 @@ def test_screened_exploration_deploys_only_candidates_that_pass(ray_session, tmp
     _check_schedule_and_ensemble(exp, tmp_path / "run")
 
 
+@pytest.mark.slow
 def test_screened_reverse_dagger_runs_on_real_time_prices_billing_each_days_tariff(ray_session, tmp_path):
     """On the rtp office every predicted bill is at the day's drawn tariff: the screen compares
     candidates with TOU of that day's tariff, and planning days are earned and trained on."""
@@ -328,6 +333,7 @@ def test_the_tracked_error_bills_each_day_at_its_own_tariff():
     np.testing.assert_array_equal(again.profiles, profiles)
 
 
+@pytest.mark.slow
 def test_resume_after_kill_continues_the_ensemble_and_the_schedule(ray_session, tmp_path):
     """`rllib-office train` of the screened smoke on real-time prices (every stream drawn: the
     office's profiles, the screened days' office, the planning envs' profiles), killed (SIGKILL)
@@ -360,6 +366,7 @@ def test_resume_after_kill_continues_the_ensemble_and_the_schedule(ray_session, 
     _check_screening(exp, run)  # ... and so does the screening, its records and its count
 
 
+@pytest.mark.slow
 def test_a_checkpoint_carries_the_screened_days_office(ray_session):
     """On a noisy office the screened days draw from the driver's copy of the office: a restored
     run continues its draws and its pending day (it started a fresh office before)."""

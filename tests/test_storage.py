@@ -106,6 +106,7 @@ def _sweep_yaml(tmp_path: Path, dataset: str) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_sweep_into_s3_resumes_from_the_bucket_and_reports_from_it(s3, tmp_path):
     env = {**os.environ, **s3, "RAY_ADDRESS": ""}
     cli = [sys.executable, "-m", "rllib_office.cli"]

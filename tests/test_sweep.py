@@ -102,6 +102,7 @@ def smoke_sweep(ray_session, tmp_path_factory) -> Path:
     return base / "exp"
 
 
+@pytest.mark.slow
 def test_smoke_sweep_runs_two_trials_with_their_tables(smoke_sweep):
     from ray.tune import ExperimentAnalysis
 
@@ -121,6 +122,7 @@ def test_smoke_sweep_runs_two_trials_with_their_tables(smoke_sweep):
     assert not list(smoke_sweep.rglob("events.out.tfevents*"))
 
 
+@pytest.mark.slow
 def test_report_of_the_smoke_sweep_equals_the_runs_tables(smoke_sweep):
     from rllib_office.orchestration.report.build import build_report
     from rllib_office.sim.scenario import load_scenario
@@ -155,6 +157,7 @@ def _rows(trial_dir: Path) -> list[dict]:
     return read_results(trial_dir / "result.json")  # a killed trial's last line may be torn
 
 
+@pytest.mark.slow
 def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_path):
     days, every = 1000, 3  # trial 2 runs ~100 iterations: the poll sees it mid-run even on a fast machine
     sweep = _sweep_file(
@@ -208,6 +211,7 @@ def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_p
     assert len(finished_before) == 1
 
 
+@pytest.mark.slow
 def test_exported_tables_regenerate_the_same_report(smoke_sweep, tmp_path):
     """`rllib-office export` keeps what the report reads and no checkpoint; the report of the copy
     is the report of the sweep, to the character."""

@@ -75,6 +75,7 @@ def test_num_samples_counts_trials_before_ray(tmp_path):
     assert s.trials == 3 and s.real_days == 3 * 20
 
 
+@pytest.mark.slow
 def test_a_sampled_sweep_runs_num_samples_trials_each_with_its_own_draw(ray_session, tmp_path):
     from rllib_office.orchestration.training.sweep import run_sweep
 
@@ -88,6 +89,7 @@ def test_a_sampled_sweep_runs_num_samples_trials_each_with_its_own_draw(ray_sess
         assert exp["sac"]["tau"] == t["params"]["sac.tau"] and f"sac.tau={exp['sac']['tau']}" in t["group"]
 
 
+@pytest.mark.slow
 def test_a_trial_that_died_in_setup_is_reported_and_the_others_written(tmp_path):
     """Tune keeps no config for a trial whose actor died in setup; write_trials must still write
     every finished trial's tables and trials.json, and say which trial to retry with --resume

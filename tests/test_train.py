@@ -53,6 +53,7 @@ def pretrained(ray_session, smoke_dataset, tmp_path_factory) -> tuple[Path, dict
     return out, run_experiment(exp, out, progress=False)
 
 
+@pytest.mark.slow
 def test_online_smoke_writes_tables_and_summary(ray_session, tmp_path):
     exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml")
     summary = run_experiment(exp, tmp_path / "run", progress=False)
@@ -76,6 +77,7 @@ def test_online_smoke_writes_tables_and_summary(ray_session, tmp_path):
     assert not list((tmp_path / "run").rglob("events.out.tfevents*"))
 
 
+@pytest.mark.slow
 def test_tensorboard_events_are_written_when_asked(ray_session, tmp_path):
     exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml")
     run_experiment(exp, tmp_path / "run", progress=False, tensorboard=True)
@@ -84,6 +86,7 @@ def test_tensorboard_events_are_written_when_asked(ray_session, tmp_path):
     assert len(list((tmp_path / "run").rglob("result.json"))) == 1
 
 
+@pytest.mark.slow
 def test_pretrain_smoke_counts_simulated_days_and_keeps_checkpoints(pretrained):
     out, summary = pretrained
     exp = load_experiment(EXPERIMENTS / "pretrain_sac_smoke.yaml", {"pretrain": {"dataset": summary_dataset(out)}})
@@ -102,6 +105,7 @@ def summary_dataset(run_dir: Path) -> str:
     return json.loads((run_dir / "experiment.json").read_text())["pretrain"]["dataset"]
 
 
+@pytest.mark.slow
 def test_an_interrupted_pretraining_restores_from_its_checkpoint(pretrained):
     """Tune resumes a killed pretraining through Algorithm.restore_from_path, which in RLlib 2.60
     syncs weights to env runners an offline algorithm does not have (it failed so, 'NoneType'
@@ -140,6 +144,7 @@ def _train_in_process(exp, iterations: int, restore: Path | None = None, save: P
         algo.stop()
 
 
+@pytest.mark.slow
 def test_a_resumed_pretraining_learns_what_an_uninterrupted_one_does(smoke_dataset, tmp_path):
     """Saved after 2 iterations and restored into a fresh algorithm, a pretraining's next 2
     iterations end at the same weights, bit for bit, as 4 uninterrupted ones: torch's stream (the
@@ -152,6 +157,7 @@ def test_a_resumed_pretraining_learns_what_an_uninterrupted_one_does(smoke_datas
     assert all(torch.equal(want[k], got[k]) for k in want), "the resumed pretraining drew other samples"
 
 
+@pytest.mark.slow
 def test_a_resumed_online_run_deploys_and_learns_what_an_uninterrupted_one_does(tmp_path):
     """Saved after 3 iterations and restored into a fresh algorithm, an Online SAC run on the noisy
     office deploys the same points, bills the same noisy days and ends at the same weights, bit
@@ -171,6 +177,7 @@ def test_a_resumed_online_run_deploys_and_learns_what_an_uninterrupted_one_does(
     assert all(torch.equal(want[k], got[k]) for k in want), "the resumed run learned otherwise"
 
 
+@pytest.mark.slow
 def test_offline_online_smoke_starts_from_pretraining(pretrained, tmp_path, monkeypatch):
     """init_from as a user types it, relative to where the command runs (the shipped configs say
     `results/pretrain_sac`): the Tune trial, which runs in a working folder of its own, finds it."""
@@ -184,6 +191,7 @@ def test_offline_online_smoke_starts_from_pretraining(pretrained, tmp_path, monk
     assert len(pd.read_parquet(tmp_path / "run" / "days.parquet")) == exp.online.real_days
 
 
+@pytest.mark.slow
 def test_balanced_replay_draws_its_share_of_every_batch_from_the_pretrainings_dataset(pretrained):
     """online.offline_fraction: the dataset named by init_from's experiment.json is read into a
     second buffer; each minibatch takes its share from it, and a checkpoint restores its draws."""
@@ -218,6 +226,7 @@ def test_balanced_replay_draws_its_share_of_every_batch_from_the_pretrainings_da
     assert algorithm_config(plain).offline_replay is None  # 0 (the default): real days only, no dataset read
 
 
+@pytest.mark.slow
 def test_a_relative_dataset_folder_is_stored_absolute_and_old_runs_still_find_theirs(pretrained, tmp_path, monkeypatch):
     """Tune runs a trial in its own working folder, where a relative dataset path names nothing:
     a pretraining stores its dataset folder absolute; a run stored before that is resolved
@@ -245,6 +254,7 @@ def test_a_relative_dataset_folder_is_stored_absolute_and_old_runs_still_find_th
     assert Path(replay_dataset(exp.model_copy(update={"init_from": str(old)}))) == (tmp_path / "data").resolve()
 
 
+@pytest.mark.slow
 def test_pretrained_weights_really_arrive(pretrained):
     from ray.rllib.core.columns import Columns
     from ray.rllib.core.rl_module.rl_module import RLModule
@@ -280,6 +290,7 @@ def test_pretrained_weights_really_arrive(pretrained):
         algo.stop()
 
 
+@pytest.mark.slow
 def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
     run = tmp_path / "run"
     cmd = [

@@ -19,6 +19,8 @@ policy as the driver acts with it (rllib_office.rl.policy).
 from __future__ import annotations
 
 import math
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -59,6 +61,9 @@ from rllib_office.rl.screened_days import ScreenedDays, ScreenedDeployment
 
 PLANNING_SAMPLING_TIMER = "planning_sampling"  # the timer of the mixer's planning days
 OFFICE = "office"  # key of the suite's own state inside the algorithm's checkpointed state
+
+
+ALGO_LOGDIR_PREFIX = "rllib-office-algo-"  # the temporary logdir of an algorithm built outside Tune
 
 
 class OfficeSACConfig(SACConfig):
@@ -199,6 +204,22 @@ class OfficeSAC(SAC):
     @override(SAC)
     def get_default_config(cls) -> OfficeSACConfig:
         return OfficeSACConfig()
+
+    @override(SAC)
+    def _setup_logdir(self) -> None:
+        """Ray's Trainable gives an Algorithm built outside Tune (every trial builds its SAC
+        inside its own trainable) an empty folder in ~/ray_results; the suite writes its own
+        tables, so that folder is a temporary one here, removed when the algorithm stops."""
+        if self._storage:
+            super()._setup_logdir()
+            return
+        self._logdir = tempfile.mkdtemp(prefix=ALGO_LOGDIR_PREFIX)
+
+    @override(SAC)
+    def cleanup(self) -> None:
+        super().cleanup()
+        if Path(self._logdir).name.startswith(ALGO_LOGDIR_PREFIX):
+            shutil.rmtree(self._logdir, ignore_errors=True)
 
     @override(SAC)
     def setup(self, config: AlgorithmConfig) -> None:

@@ -1,5 +1,6 @@
-"""`rllib-office report EXPERIMENT_DIR`: a sweep's figures as PNGs and a Markdown table.
+"""`rllib-office report EXPERIMENT_DIR`: a sweep's (or one run's) figures as PNGs and a Markdown table.
 
+A `train` run folder (or one trial's folder of a sweep) is read as a sweep of one trial.
 Reads every finished trial of the sweep folder (its `trial.json`, `summary.json` and tables),
 groups trials by controller and parameters (seeds are the samples), and writes under
 `EXPERIMENT_DIR/report/`:
@@ -59,7 +60,12 @@ def load_trials(exp_dir: Path) -> tuple[list[Trial], Sweep]:
     from rllib_office.orchestration.training.trial import SweepConstants
 
     if not (exp_dir / SWEEP_FILE).exists():
-        raise ConfigError(f"report: {str(exp_dir)!r} is not a sweep folder (no {SWEEP_FILE}); run `rllib-office sweep`")
+        if is_run_folder(exp_dir):
+            return _run_as_trials(exp_dir)
+        raise ConfigError(
+            f"report: {str(exp_dir)!r} is neither a sweep folder (no {SWEEP_FILE}) nor a finished run folder "
+            "(no summary.json); give `rllib-office sweep --out` or `rllib-office train --out`"
+        )
     trials = []
     for info_file in sorted(exp_dir.glob(f"*/{TRIAL_FILE}")):
         d = info_file.parent
@@ -70,6 +76,20 @@ def load_trials(exp_dir: Path) -> tuple[list[Trial], Sweep]:
     if not trials:
         raise ConfigError(f"report: {str(exp_dir)!r} has no finished trial yet")
     return trials, SweepConstants.model_validate_json((exp_dir / SWEEP_FILE).read_text()).resolved.sweep
+
+
+def is_run_folder(folder: Path) -> bool:
+    """A finished `train` run folder (or one trial's folder of a sweep): its summary and tables."""
+    return all((folder / f).exists() for f in ("summary.json", "days.parquet", "evals.parquet", "experiment.json"))
+
+
+def _run_as_trials(run_dir: Path) -> tuple[list[Trial], Sweep]:
+    """One run folder read as a sweep of one trial, so the report's tables and figures are the same."""
+    summary = json.loads((run_dir / "summary.json").read_text())
+    group = summary.get("group") or summary.get("label") or summary["name"]
+    days, evals = pd.read_parquet(run_dir / "days.parquet"), pd.read_parquet(run_dir / "evals.parquet")
+    trial = Trial(group=group, kind=summary["kind"], summary=summary, days=days, evals=evals)
+    return [trial], Sweep(name=summary["name"], experiments=[summary["name"]], max_concurrent_trials=1)
 
 
 class PaperQuote(ConfigModel):
@@ -291,7 +311,7 @@ def _offices(exp_dir: Path, trials: list[Trial]) -> dict[str, Any]:
     from rllib_office.sim.scenario import load_scenario
 
     found = {}
-    for f in sorted(exp_dir.glob("*/experiment.json")):
+    for f in [exp_dir / "experiment.json"] if is_run_folder(exp_dir) else sorted(exp_dir.glob("*/experiment.json")):
         exp = json.loads(f.read_text())
         scenario = load_scenario(exp["scenario"], **exp["scenario_overrides"])
         found.setdefault(scenario.name, scenario)

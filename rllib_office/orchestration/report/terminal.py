@@ -75,3 +75,83 @@ def _profiles_table(rows: list[dict], results: dict[str, BaselineResult]) -> lis
         lines.append("best fixed points: [" + ", ".join(f"{p:.2f}" for p in fixed.points) + "]")
         lines.append(f"reading the day's prices is worth ${gap:.2f}/day over the best fixed points vector")
     return lines
+
+
+TERMINAL_COLUMNS = 100  # what the terminal's tables fit; results.md keeps every column
+COMPACT = (  # figure key, header: the few figures a reader scans first (results.md has them all)
+    ("data_cost_days", "data cost (days)"),
+    ("usd_per_year_at_1000", "$/yr at 1,000 d"),
+    ("converged_usd_per_year", "converged $/yr"),
+    ("regret_usd_per_year", "regret $/yr"),
+)
+
+
+def _stat_text(stat: dict, missing: str = "") -> str:
+    """A results.json figure as `mean ± sem`, with how many seeds had none (e.g. "2 never")."""
+    mean, sem, gone = stat["mean"], stat["sem"], stat["missing"]
+    if mean is None:
+        return missing if gone else ""
+    text = f"{mean:,.0f}" + (f" ± {sem:,.0f}" if sem else "")
+    return text + (f", {gone} {missing or 'none'}" if gone else "")
+
+
+def results_table(numbers: dict) -> str:
+    """A report's results.json as a table that fits TERMINAL_COLUMNS: a row per group and the
+    TOU and oracle rows, only the columns some group has a figure for (a 2,000-day sweep has no
+    4,000-day column); a sweep over several offices gets a table per office."""
+    if "groups" not in numbers:  # keyed by office
+        return "\n".join(f"{office}\n{results_table(n)}" for office, n in numbers.items())
+    groups = numbers["groups"]
+    cols = [(k, h) for k, h in COMPACT if any(g[k]["mean"] is not None or g[k]["missing"] for g in groups.values())]
+    rows = [
+        [name, str(g["real_days"]["n"] + g["real_days"]["missing"])]
+        + [_stat_text(g[k], "never" if k == "data_cost_days" else "") for k, _ in cols]
+        for name, g in groups.items()
+    ]
+    for base in ("tou", "oracle"):
+        b = numbers["baselines"][base]
+        rows.append(
+            [base.upper(), ""] + [f"{b['usd_per_year']:,.0f}" if k == "converged_usd_per_year" else "" for k, _ in cols]
+        )
+    head = ["controller", "seeds", *(h for _, h in cols)]
+    widths = [max(len(r[i]) for r in [head, *rows]) for i in range(len(head))]
+    room = TERMINAL_COLUMNS - sum(widths[1:]) - 2 * (len(head) - 1)
+    widths[0] = max(12, min(widths[0], room))
+
+    def line(cells: list[str]) -> str:
+        cells = [cells[0].ljust(widths[0]), *(c.rjust(w) for c, w in zip(cells[1:], widths[1:], strict=True))]
+        return "  ".join(cells).rstrip()
+
+    out = [line(head), "-" * len(line(head))]
+    for r in rows:  # a name too long for its column gets a line of its own, its figures below it
+        out += [r[0], line(["", *r[1:]])] if len(r[0]) > widths[0] else [line(r)]
+    return "\n".join(out) + "\n"
+
+
+def run_summary_text(summary: dict, where: str) -> str:
+    """What `rllib-office train` prints at its end: a finished run's scores in words, and where
+    its tables are (summary.json holds every figure)."""
+    name, office = summary["name"], summary["scenario"]
+    lines = [
+        f"{name} (seed {summary['seed']}) on {office}: {summary['real_days']:,} real days, "
+        f"{summary['simulated_days']:,} simulated days, {summary['wall_time_s'] / 60:.1f} min"
+    ]
+    tou, oracle = summary["tou_usd_per_year"], summary["oracle_usd_per_year"]
+    if "final_usd_per_year" in summary:
+        dc, w = summary.get("data_cost_days"), summary["window_days"]
+        lines.append(
+            f"data cost: {dc:,} real days (until the trailing {w}-day mean cost stayed below TOU's)"
+            if dc is not None
+            else f"data cost: never: the trailing {w}-day mean cost did not stay below TOU's"
+        )
+        final = summary["final_usd_per_year"]
+        side = "below" if final < tou else "above"
+        lines.append(
+            f"deployed, last {w} days: ${final:,.0f}/yr: ${abs(tou - final):,.0f} {side} TOU's ${tou:,.0f}, "
+            f"${final - oracle:,.0f} above the oracle's ${oracle:,.0f}"
+        )
+    if summary.get("eval_final_usd_per_year") is not None:
+        lines.append(f"deterministic policy, last evaluation: ${summary['eval_final_usd_per_year']:,.0f}/yr")
+    lines.append(f"tables in {where}: days.parquet (every real day), evals.parquet, summary.json (every figure)")
+    lines.append(f"figures and results.md: rllib-office report {where}")
+    return "\n".join(lines) + "\n"
