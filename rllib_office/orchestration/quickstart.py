@@ -11,6 +11,7 @@ training/ (the sweep) and report/ (what the sweep showed), which never import ea
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
@@ -29,7 +30,7 @@ def run_quickstart(out: Path, num_cpus: int | None = None) -> Path:
     from rllib_office.data.locate import dataset_location, has_dataset
     from rllib_office.orchestration.config.sweep import load_sweep
     from rllib_office.orchestration.report.build import build_report
-    from rllib_office.orchestration.report.terminal import baselines_table
+    from rllib_office.orchestration.report.terminal import baselines_table, results_table
     from rllib_office.orchestration.training.sweep import SWEEP_FILE, run_sweep
     from rllib_office.ray_setup import init_ray
     from rllib_office.sim.baselines import all_baselines
@@ -64,7 +65,8 @@ def run_quickstart(out: Path, num_cpus: int | None = None) -> Path:
 
     _step(f"4/4 report -> {sweep_dir / 'report'}")
     report = build_report(sweep_dir)
-    typer.echo((report / "results.md").read_text())
+    typer.echo(results_table(json.loads((report / "results.json").read_text())))
+    typer.echo(f"every column, the savings and the paper's figures: {report / 'results.md'}")
     typer.echo(f"plots: {', '.join(str(p) for p in sorted(report.glob('*.png')))}")
     typer.echo(f"quickstart done in {time.time() - start:.0f} s")
     return report
