@@ -103,3 +103,29 @@ def test_a_trial_that_died_in_setup_is_reported_and_the_others_written(tmp_path)
     with pytest.raises(SweepIncomplete, match="SweepTrial_dead: setup failed"):
         write_trials(None, [dead], location(tmp_path))
     assert json.loads((tmp_path / "trials.json").read_text()) == [{"trial": "SweepTrial_dead", "status": "error"}]
+
+
+def test_a_sweeps_progress_bar_names_a_trial_by_its_label_varied_fields_and_seed():
+    from rllib_office.orchestration.config.sweep import load_sweep
+    from rllib_office.orchestration.training.train import trial_label
+
+    labels = load_sweep("balanced_replay").labels
+    config = {"experiment": "offline_online_sac", "online.offline_fraction": 0.35, "seed": 2}
+    assert trial_label(config, labels) == "Offline-Online SAC, online.offline_fraction=0.35, seed 2"
+    assert "SweepTrial" not in trial_label({"experiment": "offline_online_sac", "seed": 0}, labels)
+
+    from rllib_office.orchestration.training.train import progress_callback
+
+    class Trial:  # what the callback reads of Tune's Trial: its id, config, status, last result
+        def __init__(self, trial_id: str, config: dict) -> None:
+            self.trial_id, self.config, self.status, self.last_result = trial_id, config, "RUNNING", {}
+
+        def __str__(self) -> str:
+            return f"SweepTrial_6af69_{self.trial_id}"
+
+    bar = progress_callback(100, "day", "real_days", "sweep", dict(labels))
+    trials = [Trial("00000", {"experiment": "offline_online_sac", "seed": 0}), Trial("00001", config)]
+    for t in trials:
+        bar.on_trial_result(1, trials, t, {"real_days": 10, "eval_cost_usd_per_day": 50.0})
+    assert "trial=Offline-Online SAC, online.offline_fraction=0.35, seed 2" in bar.bar.postfix, bar.bar.postfix
+    bar.on_experiment_end(trials)

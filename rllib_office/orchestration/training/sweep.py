@@ -188,7 +188,7 @@ def run_sweep(
     label = f"sweep {resolved.sweep.name} ({resolved.trials} trials, real days)"
     callbacks = tune_loggers(tensorboard)
     if progress:
-        callbacks.append(progress_callback(resolved.real_days, "day", REAL_DAYS, label))
+        callbacks.append(progress_callback(resolved.real_days, "day", REAL_DAYS, label, dict(resolved.labels)))
     try:
         if tune.Tuner.can_restore(loc.tune_path):
             if loc.uri is None:

@@ -31,9 +31,18 @@ from rllib_office.orchestration.training.resolve import (
 )
 
 
-def progress_callback(total: int, unit: str, key: str, desc: str):
+def trial_label(config: dict[str, Any], labels: dict[str, str]) -> str:
+    """A sweep trial as its progress bar names it: the experiment's label, the varied fields,
+    the seed (`Offline-Online SAC, online.offline_fraction=0.35, seed 2`), not Tune's trial id."""
+    varied = [f"{k}={v}" for k, v in sorted(config.items()) if k not in ("experiment", "seed")]
+    seed = [f"seed {config['seed']}"] if "seed" in config else []
+    return ", ".join([labels.get(config.get("experiment", ""), str(config.get("experiment"))), *varied, *seed])
+
+
+def progress_callback(total: int, unit: str, key: str, desc: str, labels: dict[str, str] | None = None):
     """A Tune callback drawing a bar labelled `desc` over real days (online) or simulated days
-    (pretraining); a sweep's bar also names the trial whose evaluation it shows.
+    (pretraining); a sweep's bar also names the trial whose evaluation it shows, by its label
+    and seed when `labels` (experiment name -> label) is given.
 
     Tune pickles its callbacks with the experiment state, so the bar is made lazily in the
     process that draws it and never pickled: a resumed run draws a fresh one.
@@ -63,7 +72,8 @@ def progress_callback(total: int, unit: str, key: str, desc: str):
                 self.bar = progress_bar(total, desc, unit, initial=sum(self.done.values()), smoothing=0.1)
             cost = result.get("eval_cost_usd_per_day")
             if cost is not None and cost == cost:  # NaN: no evaluation this iteration
-                shown = {"trial": str(trial)} if len(self.done) > 1 else {}
+                name = trial_label(trial.config, labels) if labels and "experiment" in trial.config else str(trial)
+                shown = {"trial": name} if len(self.done) > 1 else {}
                 self.bar.set_postfix(**shown, eval_usd_per_day=f"{cost:.2f}", refresh=False)
             self.bar.update(max(0, sum(self.done.values()) - self.bar.n))  # redraws, as often as the bar allows
 
