@@ -160,6 +160,17 @@ def test_ls_lists_a_tune_experiment_by_a_relative_path(ray_session, tmp_path, mo
     assert missing.exit_code == 2 and "holds no Tune experiment" in missing.stderr
 
 
+def test_ls_names_trials_by_label_and_seed_with_their_scores(monkeypatch):
+    """`rllib-office ls` of a sweep's tables (here kept ones, by a relative path): label, seed,
+    data cost and $/yr of every trial, read from its trial.json and summary.json."""
+    monkeypatch.chdir(ROOT)
+    result = CliRunner().invoke(app, ["ls", "docs/results/balanced_replay"])
+    assert result.exit_code == 0, (result.output, result.exception)
+    rows = [line.split() for line in result.output.splitlines() if line.startswith("Offline-Online SAC")]
+    assert len(rows) == 10, result.output
+    assert ["0.35", "1", "2,000", "1,523", "23,036"] == [rows[3][2].split("=")[1], *rows[3][3:]], rows[3]
+
+
 def test_a_sweep_makes_a_missing_named_dataset(ray_session, tmp_path, monkeypatch, capsys):
     from rllib_office.orchestration.config.sweep import load_sweep
     from rllib_office.orchestration.training.sweep import make_missing_datasets
