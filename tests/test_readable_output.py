@@ -69,3 +69,36 @@ def test_report_reads_one_run_folder(tmp_path):
     assert f"{run}/report/results.md" in result.output
     neither = CliRunner().invoke(app, ["report", str(tmp_path)])
     assert neither.exit_code == 2 and "neither a sweep folder" in neither.stderr
+
+
+@pytest.mark.slow  # the office's exhaustive oracle and a figure of 10 seeds
+def test_the_figures_draw_each_seed_and_its_data_cost_under_one_title(tmp_path, monkeypatch):
+    """balanced_replay: 2 groups x 5 seeds. Each seed a thin line, a marker per seed with a data
+    cost, the mean bold above TOU's line; the oracle inside the frame; no "X (source: X)"."""
+    import matplotlib.pyplot as plt
+
+    from rllib_office.orchestration.report.build import load_trials
+    from rllib_office.orchestration.report.plot import plot_groups
+    from rllib_office.orchestration.scoring import data_cost_days
+    from rllib_office.sim.baselines import all_baselines
+    from rllib_office.sim.scenario import load_scenario
+
+    trials, _ = load_trials(KEPT / "balanced_replay")
+    scenario = load_scenario("officelearn-2021")
+    base = all_baselines(scenario)
+    kept = []
+    monkeypatch.setattr(plt, "close", kept.append)  # keep the figure to read it
+    plot_groups(trials, scenario, base, tmp_path / "c.png", "deployed", "balanced_replay: deployed cost")
+    (fig,) = kept
+    (ax,) = fig.axes
+    thin = [line for line in ax.lines if line.get_linewidth() < 1 and line.get_linestyle() == "-"]
+    markers = [line for line in ax.lines if line.get_marker() == "v"]
+    with_cost = [t for t in trials if data_cost_days(t.deployed_cost(), t.summary["tou_usd_per_day"], 100) is not None]
+    assert len(thin) == len(trials) == 10 and len(markers) == len(with_cost) > 0
+    means = [line for line in ax.lines if line.get_linewidth() >= 2]
+    tou = [line for line in ax.lines if line.get_label().startswith("TOU")][0]
+    assert len(means) == 2 and all(m.get_zorder() > tou.get_zorder() for m in means)
+    lo, hi = ax.get_ylim()
+    assert lo < base["oracle"].usd_per_year < hi and lo < base["flat"].usd_per_year < hi
+    assert "(source: officelearn-2021)" not in ax.get_title() and ax.get_title().count("balanced_replay") == 1
+    plt.close("all")
