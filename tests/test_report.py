@@ -182,3 +182,19 @@ def test_the_docs_quote_the_paper_only_as_paper_reported_yaml_has_it():
             and not any(all(part.strip() in s for part in q.split("...")) for s in sentences)
         ]
         assert not stray, f"{page} quotes words that tune_configs/paper_reported.yaml does not have: {stray}"
+
+
+def test_the_paper_offices_baselines_are_searched_once_a_process_and_handed_out_as_copies(monkeypatch):
+    """A report calls all_baselines per office, a test process for every kept sweep: the
+    exhaustive oracle (about 5 s of CPU) runs once per content; a caller's edit stays its own."""
+    import rllib_office.sim.baselines as baselines
+
+    scenario = load_scenario("officelearn-2021", people_seed=7)  # content no other test asks for
+    calls = []
+    search = baselines._compute_baselines
+    monkeypatch.setattr(baselines, "_compute_baselines", lambda *a: calls.append(a) or search(*a))
+    first = all_baselines(scenario)
+    first["oracle"].search["edited"] = True
+    again = all_baselines(scenario)
+    assert len(calls) == 1 and "edited" not in again["oracle"].search
+    assert again["oracle"].usd_per_day == first["oracle"].usd_per_day

@@ -19,13 +19,14 @@ The harder offices' baselines are computed once and kept on disk (rllib_office.s
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
 
-from rllib_office.sim.baseline_cache import cached
+from rllib_office.sim.baseline_cache import cached, content_hash
 from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
 from rllib_office.sim.office import DayOutcome, Office
 from rllib_office.sim.oracle import Found, OracleSettings, exhaustive_many, search_for
@@ -197,11 +198,20 @@ def _compute_baselines(scenario: Scenario, settings: OracleSettings) -> dict[str
     return out
 
 
+_IN_PROCESS: dict[str, dict[str, dict[str, Any]]] = {}  # content hash -> figures: the paper's offices, per process
+
+
 def all_baselines(scenario: Scenario, settings: OracleSettings | None = None) -> dict[str, BaselineResult]:
-    """TOU, Flat and the oracle (and, with a tariff catalogue, the best fixed points vector)."""
+    """TOU, Flat and the oracle (and, with a tariff catalogue, the best fixed points vector).
+    The paper's offices take seconds (an exhaustive search over 10! orderings), so they are
+    never cached on disk, but kept for the process by content: a report calls this per office
+    and per trial, and a test process for every kept sweep."""
     settings = settings or OracleSettings()
     if scenario.noise is None and scenario.mix is None and scenario.tariffs is None:
-        return _compute_baselines(scenario, settings)  # the paper's offices: seconds, never cached
+        key = content_hash(scenario, settings)
+        if key not in _IN_PROCESS:
+            _IN_PROCESS[key] = {k: asdict(v) for k, v in _compute_baselines(scenario, settings).items()}
+        return {k: BaselineResult(**copy.deepcopy(v)) for k, v in _IN_PROCESS[key].items()}
 
     def compute() -> dict[str, dict[str, Any]]:
         return {k: asdict(v) for k, v in _compute_baselines(scenario, settings).items()}
