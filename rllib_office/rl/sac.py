@@ -218,7 +218,7 @@ class OfficeSAC(SAC):
     @override(SAC)
     def cleanup(self) -> None:
         super().cleanup()
-        if Path(self._logdir).name.startswith(ALGO_LOGDIR_PREFIX):
+        if self._logdir and Path(self._logdir).name.startswith(ALGO_LOGDIR_PREFIX):
             shutil.rmtree(self._logdir, ignore_errors=True)
 
     @override(SAC)
