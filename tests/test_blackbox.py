@@ -201,6 +201,7 @@ def _exploring_iterations(points: np.ndarray, per: int) -> list[bool]:
     return [bool(np.ptp(points[k : k + per], axis=0).max() > 1e-3) for k in range(0, len(points), per)]
 
 
+@pytest.mark.slow
 def test_sac_explores_only_on_every_kth_iteration(ray_session):
     """explore_every_iterations=2: iterations 0, 2 deploy the stochastic policy (different actions
     each day), iteration 1 the deterministic one (the policy's mean, the same every day); the

@@ -33,8 +33,12 @@ def test_bad_scenario_is_one_line_and_exit_2():
 
 
 def test_baselines_lists_the_learning_office_first_and_says_why_the_papers_oracle_is_tou():
-    out = run("baselines")
-    assert out.returncode == 0, out.stderr
+    from typer.testing import CliRunner
+
+    from rllib_office.cli import app
+
+    out = CliRunner().invoke(app, ["baselines"])  # in this process: its oracles are searched once for all tests
+    assert out.exit_code == 0, out.output
     first, second = out.stdout.split("\n\n")[:2]
     assert first.startswith("scenario officelearn-2021") and second.startswith("scenario paper"), out.stdout
     assert "oracle = TOU" not in first  # the learning office's oracle is $41.97/day against TOU's $75.88

@@ -56,6 +56,7 @@ def setting():
     return exp, cfg.planning, module, ensemble
 
 
+@pytest.mark.slow
 def test_cost_spread_is_the_members_sd_of_the_days_bill(setting):
     exp, _, _, ensemble = setting
     office = Office(exp.office)

@@ -117,6 +117,7 @@ def test_noisy_env_days_average_to_the_expected_cost():
     assert abs(costs.mean() - expected) < 4 * costs.std(ddof=1) / math.sqrt(len(costs))
 
 
+@pytest.mark.slow
 def test_noisy_baselines_expected_and_realized(cache):
     base = bl.all_baselines(load_scenario("officelearn-2021-noisy"))
     assert base["oracle"].usd_per_day == pytest.approx(0.9 * ORACLE_2021 + 0.1 * FLAT_2021, abs=1e-4)

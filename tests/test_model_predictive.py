@@ -206,6 +206,7 @@ def test_the_policy_never_calls_the_simulators_response(monkeypatch):
     assert c.policy.policy.online.fits >= 3 and c.policy.policy.planned > 0 and len(c.eval_log) > 0
 
 
+@pytest.mark.slow
 def test_restored_state_continues_bit_for_bit(tmp_path):
     """Checkpoint mid-run (ensemble, generators, tables, offices), restore into a new controller:
     the same days follow as in the uninterrupted run, on a real-time-price office too."""
