@@ -256,6 +256,7 @@ def test_the_configuration_reference_is_current():
     assert out.returncode == 0, out.stderr
 
 
+@pytest.mark.slow  # an online smoke run: 27 s on 2 cores
 def test_an_online_run_keeps_only_its_last_checkpoints(ray_session, tmp_path):
     """checkpoints_to_keep: 2 of the 5 checkpoints of a 100-day run stay on disk, the last among them."""
     from rllib_office.orchestration.config.experiment import load_experiment
