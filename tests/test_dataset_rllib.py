@@ -51,6 +51,7 @@ def test_our_column_names_are_rllibs():
     )
 
 
+@pytest.mark.slow  # 20 s measured on 2 cores
 def test_rllib_offline_input_yields_the_written_rows(smoke):
     from ray.rllib.algorithms.cql import CQLConfig
 
