@@ -68,7 +68,12 @@ def checked_cpus(num_cpus: int | None) -> int | None:
 @app.command()
 @user_errors
 def baselines(
-    scenario: list[str] = typer.Option(["paper"], "--scenario", "-s", help="Scenario name or YAML path."),
+    scenario: list[str] = typer.Option(
+        ["officelearn-2021", "paper"],
+        "--scenario",
+        "-s",
+        help="Scenario name or YAML path (repeat for several; default: the learning office, then the paper's).",
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print a JSON object instead of a table."),
 ) -> None:
     """TOU, Flat and Oracle: $/day, $/yr (Social Game included), kWh/day, kg CO2/yr."""
@@ -131,11 +136,14 @@ def dataset_generate(
     num_cpus: int | None = typer.Option(None, "--num-cpus", help="CPUs for Ray (default: all)."),
 ) -> None:
     """Simulate the config's days as Ray tasks and publish the dataset at --out when complete."""
+    from rllib_office.data.config import load_dataset_config
     from rllib_office.data.generate import generate_dataset
     from rllib_office.data.locate import dataset_location, dataset_name
     from rllib_office.storage import is_uri
 
     if out is None and dataset_name(config) is None:
+        if not config.endswith((".yaml", ".yml")):
+            load_dataset_config(config)  # an unknown name: one line naming the close or all shipped ones
         raise ConfigError(f"--out: needed for {config!r}, which is not a shipped dataset config's name")
     out = out or str(dataset_location(config))
     overrides = {} if seed is None else {"seed": seed}
@@ -189,14 +197,13 @@ def train(
     """Run one experiment (a Ray Tune run of one trial) and write its tables and summary."""
     from rllib_office.config_files import parse_sets
     from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.report.terminal import run_summary_text
     from rllib_office.orchestration.training.train import run_experiment
 
     num_cpus = checked_cpus(num_cpus)
     exp = load_experiment(config, parse_sets(set_))
     summary = run_experiment(exp, out, num_cpus=num_cpus, tensorboard=tensorboard)
-    keys = ("real_days", "simulated_days", "data_cost_days", "final_usd_per_year", "eval_final_usd_per_year")
-    typer.echo(json.dumps({k: summary.get(k) for k in keys}))
-    typer.echo(f"tables and summary in {out}")
+    typer.echo(run_summary_text(summary, out))
 
 
 @bench_app.command("learner")
@@ -347,18 +354,25 @@ def ls_trials(
 @app.command()
 @user_errors
 def report(
-    experiment_dir: str = typer.Argument(..., help="A sweep folder or storage URI (rllib-office sweep --out)."),
+    experiment_dir: str = typer.Argument(
+        ..., help="A sweep folder (rllib-office sweep --out), a run folder (rllib-office train --out) or a storage URI."
+    ),
 ) -> None:
-    """The sweep's figures: cost against real days (PNG) and results.md beside the paper's figures."""
+    """Figures and results.md in DIR/report: cost_vs_real_days.png, policy_vs_real_days.png and
+    cost_first_1000_days.png (each seed thin, the mean bold), the full table beside the paper's
+    figures; the terminal gets the table's main columns."""
     from rllib_office.orchestration.report.build import build_report
+    from rllib_office.orchestration.report.terminal import results_table
     from rllib_office.storage import location
 
     loc = location(experiment_dir)
     loc.pull()  # a URI's tables (no checkpoints) into this machine's mirror; the report goes back
     out = build_report(loc.local)
     loc.push(sub=out.name)
-    typer.echo((out / "results.md").read_text())
-    typer.echo(f"report in {loc.child(out.name).ref}")
+    typer.echo(results_table(json.loads((out / "results.json").read_text())))
+    where = loc.child(out.name).ref
+    typer.echo(f"every column, the savings and the paper's figures: {where}/results.md")
+    typer.echo(f"figures: {where}/*.png")
 
 
 @app.command()

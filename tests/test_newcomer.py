@@ -64,6 +64,13 @@ MISTAKES = [
     ("sweep --num-cpus 0", ["sweep", "two_stage_smoke", "--num-cpus", "0"], "--num-cpus"),
     ("empty loguniform", ["sweep", "two_stage_smoke", "--set", "sample={sac.actor_lr: {loguniform: [0, 1]}}"], "> 0"),
     ("unknown dataset config", ["dataset", "generate", "smok"], "unknown name 'smok'"),
+    ("misspelled experiment", ["train", "online_sac_smok"], "did you mean 'online_sac_smoke'"),
+    ("misspelled sweep", ["sweep", "paper_figur"], "did you mean 'paper_figure'"),
+    (
+        "best without its pretraining",
+        ["train", "best", "--set", "init_from={missing_run}"],
+        "make it with `rllib-office train pretrain_sac --out {missing_run}`",
+    ),
 ]
 
 
@@ -79,7 +86,12 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
     monkeypatch.chdir(ROOT)
     out = tmp_path / "out"
     torn = _damaged_metadata(tmp_path)
-    args = [a.replace("{damaged}", str(damaged_dataset)).replace("{torn}", str(torn)) for a in args]
+    missing_run = str(tmp_path / "pretrain_sac")  # named for the shipped experiment that makes it
+    args = [
+        a.replace("{damaged}", str(damaged_dataset)).replace("{torn}", str(torn)).replace("{missing_run}", missing_run)
+        for a in args
+    ]
+    says = says.replace("{missing_run}", missing_run)
     result = CliRunner().invoke(app, [*args, "--out", str(out)])
     assert result.exit_code == 2, (what, result.output, result.exception)
     lines = result.stderr.strip().splitlines()
@@ -87,6 +99,17 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
     assert says in lines[0], lines[0]
     assert not out.exists(), f"{what}: wrote into --out"
     assert not started, f"{what}: Ray started"  # (another test's Ray may be up in this process)
+
+
+def test_an_unknown_dataset_name_without_out_lists_the_names(monkeypatch):
+    """`dataset generate NAME` without --out: a typo gets the close names, anything else all of them
+    (not "--out: needed"), before Ray starts."""
+    monkeypatch.chdir(ROOT)
+    typo = CliRunner().invoke(app, ["dataset", "generate", "smok"])
+    assert typo.exit_code == 2 and "did you mean 'smoke'?" in typo.stderr, typo.stderr
+    unknown = CliRunner().invoke(app, ["dataset", "generate", "nothing-like-it"])
+    assert unknown.exit_code == 2 and "available: paper, quickstart" in unknown.stderr, unknown.stderr
+    assert "--out: needed" not in unknown.stderr
 
 
 def test_named_datasets_live_in_one_place(tmp_path, monkeypatch):
@@ -136,6 +159,17 @@ def test_ls_lists_a_tune_experiment_by_a_relative_path(ray_session, tmp_path, mo
     assert "config/x" in result.output and result.output.count("_0000") == 2, result.output
     missing = CliRunner().invoke(app, ["ls", "sweeps"])  # no experiment there: one line
     assert missing.exit_code == 2 and "holds no Tune experiment" in missing.stderr
+
+
+def test_ls_names_trials_by_label_and_seed_with_their_scores(monkeypatch):
+    """`rllib-office ls` of a sweep's tables (here kept ones, by a relative path): label, seed,
+    data cost and $/yr of every trial, read from its trial.json and summary.json."""
+    monkeypatch.chdir(ROOT)
+    result = CliRunner().invoke(app, ["ls", "docs/results/balanced_replay"])
+    assert result.exit_code == 0, (result.output, result.exception)
+    rows = [line.split() for line in result.output.splitlines() if line.startswith("Offline-Online SAC")]
+    assert len(rows) == 10, result.output
+    assert ["0.35", "1", "2,000", "1,523", "23,036"] == [rows[3][2].split("=")[1], *rows[3][3:]], rows[3]
 
 
 def test_a_sweep_makes_a_missing_named_dataset(ray_session, tmp_path, monkeypatch, capsys):
@@ -249,6 +283,7 @@ def test_the_configuration_reference_is_current():
     assert out.returncode == 0, out.stderr
 
 
+@pytest.mark.slow  # an online smoke run: 27 s on 2 cores
 def test_an_online_run_keeps_only_its_last_checkpoints(ray_session, tmp_path):
     """checkpoints_to_keep: 2 of the 5 checkpoints of a 100-day run stay on disk, the last among them."""
     from rllib_office.orchestration.config.experiment import load_experiment

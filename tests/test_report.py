@@ -209,3 +209,18 @@ def test_the_paper_against_this_run_counts_the_seeds_that_agree():
     online = {"Online SAC": [(0, 7_000), (1, 5_000), (2, None)]}
     text = paper_against_run_markdown(online, {"Online SAC": paper["online_sac"]}, {"Online SAC": 10_000})
     assert "It holds in 1 of 3 seeds; 1 beat TOU sooner and 1 later or never than the paper's 8,000 days" in text
+
+def test_the_paper_offices_baselines_are_searched_once_a_process_and_handed_out_as_copies(monkeypatch):
+    """A report calls all_baselines per office, a test process for every kept sweep: the
+    exhaustive oracle (about 5 s of CPU) runs once per content; a caller's edit stays its own."""
+    import rllib_office.sim.baselines as baselines
+
+    scenario = load_scenario("officelearn-2021", people_seed=7)  # content no other test asks for
+    calls = []
+    search = baselines._compute_baselines
+    monkeypatch.setattr(baselines, "_compute_baselines", lambda *a: calls.append(a) or search(*a))
+    first = all_baselines(scenario)
+    first["oracle"].search["edited"] = True
+    again = all_baselines(scenario)
+    assert len(calls) == 1 and "edited" not in again["oracle"].search
+    assert again["oracle"].usd_per_day == first["oracle"].usd_per_day
