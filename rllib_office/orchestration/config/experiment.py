@@ -25,6 +25,7 @@ from rllib_office.blackbox.options import (
 from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
 from rllib_office.paths import EXPERIMENT_DIR
+from rllib_office.planning.bo_options import CompositeBOOptions
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
 from rllib_office.sim.scenario import OfficeChoice
 from rllib_office.storage import absolute
@@ -48,12 +49,15 @@ NEEDS: dict[str, tuple[str, ...]] = {
     "reverse_dagger_sac": ("online", "ensemble"),
     "offline_reverse_dagger_sac": ("online", "ensemble", "init_from"),
     "model_predictive": ("model_predictive",),
+    "composite_bo": ("composite_bo",),
 }
 Kind = Literal[tuple(NEEDS)]  # NEEDS' keys, spelled once
 # The black-box controllers (rllib_office.blackbox): an Optuna sampler deploys one candidate a day.
 BLACKBOX_KINDS: tuple[str, ...] = get_args(BlackBoxKind)
 # The day-policy kinds without SAC: the black-box searches and model-predictive control.
-NO_SAC_KINDS: tuple[str, ...] = (*BLACKBOX_KINDS, "model_predictive")
+NO_SAC_KINDS: tuple[str, ...] = (*BLACKBOX_KINDS, "model_predictive", "composite_bo")
+# The kinds that plan against the day's tariff, which the observation must show.
+PLANNING_KINDS: tuple[str, ...] = ("model_predictive", "composite_bo")
 # Where each DAgger kind's planning model gets its data (rllib_office.rl.mixing): random days
 # first (billed as TOU), or the run's own first real days (2-Stage).
 PLANNING_DATA = {"dagger_sac": "random", "offline_dagger_sac": "random", "two_stage_dagger_sac": "own"}
@@ -206,6 +210,7 @@ class Experiment(OfficeChoice):
     tpe: TPEOptions | None = None
     gp: GPOptions | None = None
     model_predictive: ModelPredictiveOptions | None = None
+    composite_bo: CompositeBOOptions | None = None
     score: ScoreParams
 
     @model_validator(mode="after")
@@ -213,7 +218,7 @@ class Experiment(OfficeChoice):
         needs = NEEDS[self.kind]
         if (self.sac is None) != (self.kind in NO_SAC_KINDS):
             raise ValueError(f"kind {self.kind!r} " + ("takes no `sac`" if self.sac else "needs `sac`"))
-        parts = ("online", "pretrain", "init_from", "planning", "ensemble", "blackbox", "model_predictive")
+        parts = ("online", "pretrain", "init_from", "planning", "ensemble", "blackbox", *PLANNING_KINDS)
         for part in (*parts, *BLACKBOX_KINDS[:-1]):
             present = getattr(self, part) is not None
             if part in needs and not present:
@@ -230,17 +235,17 @@ class Experiment(OfficeChoice):
                 f"online.offline_fraction ({self.online.offline_fraction}): kind {self.kind!r} has no pretraining "
                 "whose dataset it could replay; it takes 0 (kinds with init_from take more)"
             )
-        for part in ("blackbox", "model_predictive"):
+        for part in ("blackbox", "model_predictive", "composite_bo"):
             b = getattr(self, part)
             if b is not None and b.real_days % b.days_per_iteration:
                 raise ValueError(
                     f"{part}.real_days ({b.real_days}) must be a multiple of "
                     f"{part}.days_per_iteration ({b.days_per_iteration})"
                 )
-        office = self.office if self.model_predictive is not None else None
+        office = self.office if self.kind in PLANNING_KINDS else None
         if office is not None and office.tariffs is not None and "price" not in office.observation:
             raise ValueError(
-                f"kind 'model_predictive' plans against the day's tariff, which {self.scenario!r}'s observation "
+                f"kind {self.kind!r} plans against the day's tariff, which {self.scenario!r}'s observation "
                 f"({list(office.observation)}) does not show: add `price` to its observation"
             )
         b = self.blackbox

@@ -51,6 +51,14 @@ def _model_predictive(run: ResolvedExperiment) -> Controller:
     return model_predictive_controller(exp.model_predictive, exp.model_predictive_ensemble(), exp, exp.seed)
 
 
+def _composite_bo(run: ResolvedExperiment) -> Controller:
+    """The demand GP's planned days (rllib_office.planning.composite_bo; BoTorch, no Ray)."""
+    from rllib_office.planning.composite_bo import composite_bo_controller
+
+    exp = run.experiment
+    return composite_bo_controller(exp.composite_bo, exp, exp.seed)
+
+
 def _data_days_scores(exp: Experiment, scenario: Scenario, tou_usd_per_day: float) -> dict[str, Any]:
     """DAgger's random planning-model data days are billed outside SAC: what they cost."""
     return {"data_days_account": data_days_account(exp, scenario, tou_usd_per_day)}
@@ -63,6 +71,8 @@ def _entry(kind: str) -> ControllerKind:
         return ControllerKind(_blackbox)
     if kind == "model_predictive":
         return ControllerKind(_model_predictive)
+    if kind == "composite_bo":
+        return ControllerKind(_composite_bo)
     if kind in NO_SAC_KINDS:
         raise ValueError(f"experiment kind {kind!r} takes no `sac` and has no controller in the registry")
     return ControllerKind(_sac, _data_days_scores if PLANNING_DATA.get(kind) == "random" else None)
