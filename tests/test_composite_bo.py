@@ -75,6 +75,7 @@ def test_the_objective_is_the_offices_bill_to_the_cent(scenario):
         np.testing.assert_allclose(got, want, rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_the_kind_is_built_through_the_registry_as_a_controller():
     run = resolve(load_experiment(SMOKE))
     controller = build_controller(run)
@@ -98,11 +99,13 @@ def _fitted_policy(scenario: str = "officelearn-2021", overrides: dict | None = 
     return policy
 
 
-# Two tariffs whose peaks are in different hours: their plans should shift demand differently.
-LATE_PEAK = np.array([0.103] * 5 + [0.4] * 3 + [0.103] * 2)
-EARLY_PEAK = np.array([0.4] * 3 + [0.103] * 7)
+# Two tariffs whose peaks are in different hours: their plans should shift demand differently
+# (float32-exact: the observation shows the tariff in float32).
+LATE_PEAK = np.array([0.103] * 5 + [0.4] * 3 + [0.103] * 2, np.float32).astype(np.float64)
+EARLY_PEAK = np.array([0.4] * 3 + [0.103] * 7, np.float32).astype(np.float64)
 
 
+@pytest.mark.slow
 def test_the_plan_is_the_days_tariffs():
     """The same GP and seed, two tariffs: two plans, each with a lower mean bill under its own
     tariff than the other's plan; and through the seam, the observation's tariff is planned for."""
@@ -115,7 +118,8 @@ def test_the_plan_is_the_days_tariffs():
     a, b = pickle.loads(pickle.dumps(policy)), pickle.loads(pickle.dumps(policy))
     da, db = a.next_day(LATE_PEAK.astype(np.float32)), b.next_day(EARLY_PEAK.astype(np.float32))
     assert np.abs(da.action - db.action).max() > 0.05
-    for d, g, p in ((da, LATE_PEAK, a), (db, EARLY_PEAK, b)):
+    for d, shown, p in ((da, LATE_PEAK, a), (db, EARLY_PEAK, b)):
+        g = mp.price_part(policy.scenario, shown.astype(np.float32))  # the tariff the policy read
         assert np.array_equal(d.action, tou_action(policy.scenario, g)) or p.bound(d.action, g) <= 0
 
 
