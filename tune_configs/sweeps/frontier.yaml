@@ -1,0 +1,19 @@
+# The frontier (issue 25): every office x 5 seeds x 1,000 real days, the day-planning controllers
+# beside the black-box ones, with no pretraining (each learns from its own days only).
+#   rllib-office sweep frontier --out results/sweeps/frontier
+#   rllib-office report results/sweeps/frontier
+# 4 offices x 5 seeds x 4 controllers = 80 trials of 1,000 days. The pretrained arms (best.yaml,
+# Offline-Online SAC) and CMA-ES per price profile (rtp only) need a pretraining per office and
+# run in their office's own sweeps (practitioner, future_work_rtp).
+name: frontier
+description: composite_bo and model_predictive beside Optuna's GP and CMA-ES on every office, 5 seeds, 1,000 real days.
+experiments:
+  - {config: composite_bo, label: "composite BO (qUCB, screened)"}
+  - {config: model_predictive, label: "model-predictive (Thompson)"}
+  - {config: gp, label: GP, overrides: {blackbox: {real_days: 1000}}}
+  - {config: cmaes, label: CMA-ES, overrides: {blackbox: {real_days: 1000}}}
+grid:
+  scenario: [officelearn-2021, officelearn-2021-noisy, mixed-office, officelearn-2021-rtp]
+  seed: [0, 1, 2, 3, 4]
+max_concurrent_trials: 2      # one trial per core on this machine; 16 on a 16-core node
+resources_per_trial: {cpu: 1}
