@@ -10,11 +10,11 @@ description: >-
   real days each.
 expect: >-
   Online SAC above TOU for all 2,000 days, near Flat (it explores on the real office; the paper:
-  a data cost of about 8,000 days). Offline-Online SAC at TOU's level over its first 100 days
-  (the pretrained policy) and below TOU by the end, but not in every seed from the start: where
-  fine-tuning begins, the critic fit to the dataset's simulated offices meets real days and the
-  deployed cost can rise above TOU for hundreds of days (the paper: a data cost of 0). GP below
-  TOU within about 50-100 days in every seed and the cheapest over the first 1,000 days.
+  a data cost of about 8,000 days). Offline-Online SAC at the pretrained policy's level over its
+  first 100 days (about $28,580/yr) and below TOU to the end on seeds 0-2 (the paper: a data cost
+  of 0), near the oracle by day 2,000; on 5 seeds of the full protocol (docs/results/paper_figure)
+  3 of 5 rose above TOU when fine-tuning started. GP below TOU within about 10-25 days in every
+  seed and the cheapest over the first 1,000 days.
 experiments:
   - {config: online_sac, label: Online SAC}
   - config: offline_online_sac
