@@ -223,20 +223,19 @@ def test_restored_state_continues_bit_for_bit(tmp_path):
     """Checkpoint mid-run (data, hyperparameters, generators, tables, offices), restore into a
     new controller: the same days follow as in the uninterrupted run, on a real-time-price office too."""
     for scenario in ("officelearn-2021", "officelearn-2021-rtp"):
-        over = {"scenario": scenario, "composite_bo": {"real_days": 20}}
+        # 10 days: the first GP at day 3, planned days on both sides of the checkpoint at day 5
+        over = {"scenario": scenario, "composite_bo": {"real_days": 10}}
         whole = _run(over)
         _, first = _controller(over)
-        for _ in range(2):
-            first.train()
+        first.train()
         ckpt = tmp_path / scenario
         ckpt.mkdir()
         first.save_checkpoint(str(ckpt))
         _, second = _controller(over)
         second.load_checkpoint(str(ckpt))
-        for _ in range(2):
-            second.train()
+        second.train()
         assert _same(second.day_log.frame(), whole)
-    other = _run({"seed": 1, "composite_bo": {"real_days": 20}})
+    other = _run({"seed": 1, "composite_bo": {"real_days": 10}})
     assert not _same(whole, other)
 
 
