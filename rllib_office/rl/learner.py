@@ -65,15 +65,12 @@ class _LatestLossStats:
         self.latest.clear()
 
 
-class OfficeSACTorchLearner(SACTorchLearner):
-    """SACTorchLearner whose target networks follow every gradient step."""
+class TargetsEveryStep:
+    """A TorchLearner mixin (before the learner in the bases): every module's target networks
+    follow each gradient step (tau per minibatch), not each `Learner.update` call, which hands
+    the learner many minibatches on the suite's batch path. The learner's own once-per-call
+    target update (DQN's `after_gradient_based_update`) is then to be skipped by the subclass."""
 
-    # False: RLlib's backward pass per optimizer (the test of the single pass compares both ways).
-    single_backward: bool = True
-    # False: RLlib's loss logs its stats for every minibatch (the fast-path test compares both).
-    latest_loss_stats: bool = True
-
-    @override(SACTorchLearner)
     def build(self) -> None:
         super().build()
         # (main, target, tau) per module, as flat tensor lists for in-place polyak averaging.
@@ -86,6 +83,26 @@ class OfficeSACTorchLearner(SACTorchLearner):
                     main += [p.data for p in main_net.parameters()]
                     target += [p.data for p in target_net.parameters()]
                 self._polyak.append((main, target, self.config.get_config_for_module(module_id).tau))
+
+    def _update(self, batch: dict[str, Any]) -> tuple[Any, Any, Any]:
+        out = super()._update(batch)
+        with torch.no_grad():
+            for main, target, tau in self._polyak:  # target <- tau main + (1 - tau) target
+                torch._foreach_lerp_(target, main, tau)
+        return out
+
+
+class OfficeSACTorchLearner(TargetsEveryStep, SACTorchLearner):
+    """SACTorchLearner whose target networks follow every gradient step."""
+
+    # False: RLlib's backward pass per optimizer (the test of the single pass compares both ways).
+    single_backward: bool = True
+    # False: RLlib's loss logs its stats for every minibatch (the fast-path test compares both).
+    latest_loss_stats: bool = True
+
+    @override(SACTorchLearner)
+    def build(self) -> None:
+        super().build()
         # The policy optimizers' parameters, which the critic warm-up leaves unstepped.
         self._policy_params = {
             pid
@@ -111,7 +128,7 @@ class OfficeSACTorchLearner(SACTorchLearner):
 
     @override(SACTorchLearner)
     def update(self, *args: Any, timesteps: dict[str, Any] | None = None, **kwargs: Any) -> Any:
-        # The algorithm passes the run's real days with every call (OfficeSAC._learn).
+        # The algorithm passes the run's real days with every call (OfficeProtocol._learn).
         days = int((timesteps or {}).get(NUM_ENV_STEPS_SAMPLED_LIFETIME, 0))
         self._actor_frozen = days < self.config.actor_starts_days
         return super().update(*args, timesteps=timesteps, **kwargs)
@@ -123,14 +140,6 @@ class OfficeSACTorchLearner(SACTorchLearner):
         for _, optim in self.get_optimizers_for_module(module_id):
             for group in optim.param_groups:
                 group["betas"] = betas
-
-    @override(SACTorchLearner)
-    def _update(self, batch: dict[str, Any]) -> tuple[Any, Any, Any]:
-        out = super()._update(batch)
-        with torch.no_grad():
-            for main, target, tau in self._polyak:  # target <- tau main + (1 - tau) target
-                torch._foreach_lerp_(target, main, tau)
-        return out
 
     @override(SACTorchLearner)
     def compute_gradients(self, loss_per_module: dict[str, Any], **kwargs: Any) -> dict[Any, Any]:
