@@ -54,6 +54,9 @@ Kind = Literal[tuple(NEEDS)]  # NEEDS' keys, spelled once
 BLACKBOX_KINDS: tuple[str, ...] = get_args(BlackBoxKind)
 # The day-policy kinds without SAC: the black-box searches and model-predictive control.
 NO_SAC_KINDS: tuple[str, ...] = (*BLACKBOX_KINDS, "model_predictive")
+# The kinds whose `algorithm` may be other than SAC (rllib_office.rl.algorithm_registry): the
+# DAgger and Reverse DAgger mixes are SAC's only.
+ALGORITHM_KINDS: tuple[str, ...] = ("online_sac", "pretrain_sac", "offline_online_sac")
 # Where each DAgger kind's planning model gets its data (rllib_office.rl.mixing): random days
 # first (billed as TOU), or the run's own first real days (2-Stage).
 PLANNING_DATA = {"dagger_sac": "random", "offline_dagger_sac": "random", "two_stage_dagger_sac": "own"}
@@ -84,6 +87,46 @@ class SACParams(ConfigModel):
     target_entropy: float | Literal["auto"] = Field(
         description="SAC's entropy target; auto: RLlib's -|A| (-10); lower: a less random deployed action"
     )
+
+
+class CQLParams(ConfigModel):
+    """RLlib's CQL (and Cal-QL) regularizer, as its CQLConfig names the fields."""
+
+    min_q_weight: float = Field(ge=0, allow_inf_nan=False, description="the conservative term's weight (0: SAC)")
+    bc_iters: int = Field(ge=0, description="minibatches of behaviour cloning before the actor follows the critics")
+    temperature: float = Field(gt=0, allow_inf_nan=False, description="temperature of the regularizer's logsumexp")
+    num_actions: int = Field(ge=1, description="actions sampled per state for the regularizer (random and policy)")
+    deterministic_backup: bool = Field(description="Bellman target without the entropy term")
+
+
+class IQLParams(ConfigModel):
+    """RLlib's IQL, as its IQLConfig names the fields."""
+
+    beta: float = Field(gt=0, allow_inf_nan=False, description="inverse temperature of the advantage-weighted actor")
+    expectile: float = Field(gt=0, lt=1, description="expectile of the value function's regression")
+    value_lr: float = Field(gt=0, allow_inf_nan=False, description="the value function's learning rate")
+
+
+class TQCParams(ConfigModel):
+    """RLlib's TQC (truncated quantile critics), as its TQCConfig names the fields."""
+
+    n_quantiles: int = Field(ge=1, description="quantiles per critic")
+    n_critics: int = Field(ge=1, description="quantile critics")
+    top_quantiles_to_drop_per_net: int = Field(ge=0, description="top quantiles per critic cut from the target")
+
+
+class MARWILParams(ConfigModel):
+    """RLlib's MARWIL, as its MARWILConfig names the fields."""
+
+    beta: float = Field(ge=0, le=1, description="advantage weighting (0: behaviour cloning)")
+    vf_coeff: float = Field(ge=0, allow_inf_nan=False, description="weight of the value function's loss")
+    bc_logstd_coeff: float = Field(ge=0, allow_inf_nan=False, description="bonus on the policy's log std")
+
+
+class BCParams(ConfigModel):
+    """RLlib's BC (MARWIL with beta 0), as its BCConfig names the fields."""
+
+    bc_logstd_coeff: float = Field(ge=0, allow_inf_nan=False, description="bonus on the policy's log std")
 
 
 class OnlineSchedule(ConfigModel):
@@ -196,6 +239,19 @@ class Experiment(OfficeChoice):
     seed: int = Field(ge=0, description="RLlib's and numpy's seeds take no negative value")
     num_env_runners: int = Field(ge=0)
     sac: SACParams | None = None  # every SAC kind needs it; the black-box kinds take none
+    algorithm: str = Field(
+        default="sac",
+        description="the RLlib algorithm of a SAC-protocol kind: sac, cql, cal_ql, tqc, iql, marwil, bc, or a "
+        "registered one (docs/offline_algorithms.md)",
+    )
+    cql: CQLParams | None = None  # algorithm cql and cal_ql only
+    iql: IQLParams | None = None  # algorithm iql only
+    tqc: TQCParams | None = None  # algorithm tqc only
+    marwil: MARWILParams | None = None  # algorithm marwil only
+    bc: BCParams | None = None  # algorithm bc only
+    algorithm_options: dict[str, Any] = Field(
+        default_factory=dict, description="a registered algorithm's options (its own model checks them)"
+    )
     online: OnlineSchedule | None = None
     pretrain: PretrainSchedule | None = None
     init_from: Folder | None = None  # a run folder or a checkpoint
@@ -207,6 +263,27 @@ class Experiment(OfficeChoice):
     gp: GPOptions | None = None
     model_predictive: ModelPredictiveOptions | None = None
     score: ScoreParams
+
+    @model_validator(mode="before")
+    @classmethod
+    def _sections_of_the_algorithm(cls, data: Any) -> Any:
+        """Another algorithm's options are refused by name, before their own fields are checked."""
+        from rllib_office.rl.algorithm_registry import SECTIONS, traits
+
+        if not isinstance(data, dict):
+            return data
+        name = data.get("algorithm", "sac")
+        try:
+            own = traits(name).section if isinstance(name, str) else None
+        except ValueError:
+            return data  # an unknown name: `_algorithm_parts` says which there are
+        for section in SECTIONS:
+            given = data.get(section)
+            if given is not None and section != own:
+                field = f"{section}.{next(iter(given))}" if isinstance(given, dict) and given else section
+                takes = f"its options are `{own}`" if own else "it takes none of these sections"
+                raise ValueError(f"`{field}`: algorithm {name!r} takes no `{section}` options ({takes})")
+        return data
 
     @model_validator(mode="after")
     def _parts_match_kind(self) -> Experiment:
@@ -220,6 +297,7 @@ class Experiment(OfficeChoice):
                 raise ValueError(f"kind {self.kind!r} needs `{part}`")
             if part not in needs and present:
                 raise ValueError(f"kind {self.kind!r} takes no `{part}`")
+        self._algorithm_parts()
         if self.online is not None and self.online.real_days % self.online.days_per_iteration:
             raise ValueError(
                 f"online.real_days ({self.online.real_days}) must be a multiple of "
@@ -254,6 +332,26 @@ class Experiment(OfficeChoice):
                     + ": use context 'none'"
                 )
         return self
+
+    def _algorithm_parts(self) -> None:
+        """`algorithm` names a known algorithm on a kind it runs on, with its own section alone."""
+        from rllib_office.rl.algorithm_registry import SECTIONS, check_options, traits
+
+        if self.algorithm != "sac" and self.kind not in ALGORITHM_KINDS:
+            raise ValueError(
+                f"algorithm {self.algorithm!r}: kind {self.kind!r} runs SAC only; "
+                f"other algorithms run on {', '.join(ALGORITHM_KINDS)}"
+            )
+        t = traits(self.algorithm)
+        if t.offline_only and self.kind != "pretrain_sac":
+            raise ValueError(f"algorithm {self.algorithm!r} learns from a dataset only: kind must be 'pretrain_sac'")
+        for section in SECTIONS:
+            present = getattr(self, section) is not None
+            if section == t.section and not present:
+                raise ValueError(f"algorithm {self.algorithm!r} needs `{section}`")
+            if section != t.section and present:  # (refused before this by `_sections_of_the_algorithm`)
+                raise ValueError(f"algorithm {self.algorithm!r} takes no `{section}` options")
+        check_options(self.algorithm, self.algorithm_options)
 
     def blackbox_run(self) -> BlackBoxRun:
         """What a black-box controller needs of this experiment (rllib_office.blackbox)."""

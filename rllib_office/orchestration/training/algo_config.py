@@ -1,37 +1,31 @@
-"""Experiment (validated YAML) -> the RLlib AlgorithmConfig of the suite's SAC."""
+"""Experiment (validated YAML) -> the RLlib AlgorithmConfig of its algorithm on the suite's protocol."""
 
 from __future__ import annotations
+
+from typing import Any
 
 from rllib_office.orchestration.config.experiment import PLANNING_DATA, Experiment
 from rllib_office.sim.env import ENV_ID, OfficeEnv
 
 
 def algorithm_config(exp: Experiment, init_weights: str | None = None, replay_dataset: str | None = None):
-    """The OfficeSACConfig of an experiment; `init_weights` is a checkpoint to start from (on this
-    machine), `replay_dataset` the one balanced replay draws from (`online.offline_fraction` > 0;
-    both as rllib_office.orchestration.training.resolve found them)."""
+    """The AlgorithmConfig of an experiment's `algorithm` (OfficeSACConfig for SAC);
+    `init_weights` is a checkpoint to start from (on this machine), `replay_dataset` the one
+    balanced replay draws from (`online.offline_fraction` > 0; both as
+    rllib_office.orchestration.training.resolve found them)."""
     from rllib_office.data.locate import dataset_location
     from rllib_office.rl.module import network_config
+    from rllib_office.rl.offline_algorithms import config_class, training_args
     from rllib_office.rl.offline_input import TransitionOfflineData
-    from rllib_office.rl.sac import OfficeSACConfig
 
     env_config = {"scenario": exp.scenario, **exp.scenario_overrides}
     s = exp.sac
     cfg = (
-        OfficeSACConfig()
+        config_class(exp.algorithm)()
         .rl_module(model_config=network_config(s.hidden, s.activation))
         .training(
-            actor_lr=s.actor_lr,
-            critic_lr=s.critic_lr,
-            alpha_lr=s.alpha_lr,
-            adam_betas=tuple(s.adam_betas),
-            gamma=s.gamma,
-            tau=s.tau,
-            initial_alpha=s.initial_alpha,
-            twin_q=s.twin_q,
-            target_entropy=s.target_entropy,
-            train_batch_size_per_learner=s.batch_size,
-            n_step=1,
+            **training_args(exp.algorithm, s.model_dump()),
+            **algorithm_options(exp),
             initial_weights=init_weights,
         )
         .learners(num_learners=0)
@@ -104,3 +98,14 @@ def algorithm_config(exp: Experiment, init_weights: str | None = None, replay_da
         }
         cfg = cfg.training(planning=settings)
     return cfg
+
+
+def algorithm_options(exp: Experiment) -> dict[str, Any]:
+    """The experiment's options of its algorithm (its section, or a registered one's
+    `algorithm_options`, as validated), under the names RLlib's config takes."""
+    from rllib_office.rl.algorithm_registry import check_options, traits
+
+    section = traits(exp.algorithm).section
+    if section is not None:
+        return getattr(exp, section).model_dump()
+    return check_options(exp.algorithm, exp.algorithm_options)

@@ -60,6 +60,7 @@ class RunInputs(BaseModel):
             if exp.init_from is not None and exp.init_from not in checkpoints:
                 field = f"experiment {exp.name!r}: init_from"
                 checkpoints[exp.init_from] = str(final_checkpoint_ref(exp.init_from, field=field))
+                _check_same_networks(exp, field)
             if _replays(exp) and exp.init_from not in replay:
                 replay[exp.init_from] = replay_dataset(exp)
         return RunInputs(checkpoints=checkpoints, replay_datasets=replay, dataset_rows=rows)
@@ -108,6 +109,24 @@ def _dataset_rows(exp: Experiment, makeable: bool) -> int | None:
     raise ConfigError(
         f"experiment {exp.name!r}: pretrain.dataset: {str(path)!r} holds no dataset; make it with `{make}`"
     )
+
+
+def _check_same_networks(exp: Experiment, field: str) -> None:
+    """The `init_from` run learned the networks this experiment's algorithm learns (its
+    experiment.json's `algorithm`; a run without one, or without the file, is SAC's)."""
+    from rllib_office.rl.algorithm_registry import traits
+
+    saved = _run_file_above(exp.init_from, EXPERIMENT_FILE)
+    try:
+        trained = json.loads(saved.read_text()).get("algorithm", "sac") if saved is not None else "sac"
+        theirs, ours = traits(trained).networks, traits(exp.algorithm).networks
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"{field}: {exc}") from None
+    if theirs != ours:
+        raise ConfigError(
+            f"{field}: that run trained algorithm {trained!r}, whose weights do not load into {exp.algorithm!r}'s "
+            f"networks; start {exp.algorithm!r} from a run of an algorithm with its networks"
+        )
 
 
 def replay_dataset(exp: Experiment) -> str:

@@ -1,0 +1,8 @@
+# A minute-long pretrain_marwil on the smoke dataset.
+extends: pretrain_marwil.yaml
+name: pretrain_marwil_smoke
+pretrain:
+  dataset: smoke   # offline_data/smoke: rllib-office dataset generate smoke (a sweep makes it if missing)
+  epochs: 2
+  updates_per_iteration: 20
+  checkpoint_every_epochs: 1
