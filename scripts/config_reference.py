@@ -60,7 +60,7 @@ SECTIONS = [  # (title, where the files are, the models to document)
     ("Experiments", "tune_configs/experiments/ (rllib-office train FILE)",
      "rllib_office.orchestration.config.experiment",
      ["Experiment", "SACParams", "OnlineSchedule", "PretrainSchedule", "PlanningSchedule", "EnsembleSchedule",
-      "ModelPredictiveOptions",
+      "ModelPredictiveOptions", "CQLParams", "IQLParams", "TQCParams", "MARWILParams", "BCParams",
       "ScoreParams"]),
     ("Sweeps", "tune_configs/sweeps/ (rllib-office sweep NAME)", "rllib_office.orchestration.config.sweep",
      ["Sweep", "ExperimentRef", "Domain", "PretrainStage", "Resources"]),
