@@ -159,6 +159,7 @@ def test_every_dotted_name_the_code_and_docs_cite_exists():
     texts = [*PACKAGE.rglob("*.py"), root / "README.md", *(root / "docs").glob("*.md"), root / "pyproject.toml"]
     cited = {m for p in texts for m in re.findall(r"rllib_office(?:\.[A-Za-z_][A-Za-z_0-9]*)+", p.read_text())}
     cited.discard("rllib_office.behaviours")  # the entry-point group of dataset behaviours, not a module
+    cited.discard("rllib_office.algorithms")  # the entry-point group of registered algorithms, likewise
     assert cited, "the scan found no names"
     missing = sorted(m for m in cited if not _resolves(m))
     assert not missing, f"named but not found: {missing}"
