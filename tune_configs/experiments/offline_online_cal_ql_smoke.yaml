@@ -1,4 +1,4 @@
-# A minute-long offline_online_cal_ql run from the smoke pretraining.
+# A short offline_online_cal_ql run from the smoke pretraining.
 extends: offline_online_cal_ql.yaml
 name: offline_online_cal_ql_smoke
 init_from: results/pretrain_cal_ql_smoke

@@ -1,4 +1,4 @@
-# A minute-long offline_online_cql run from the smoke pretraining.
+# A short offline_online_cql run from the smoke pretraining.
 extends: offline_online_cql.yaml
 name: offline_online_cql_smoke
 init_from: results/pretrain_cql_smoke

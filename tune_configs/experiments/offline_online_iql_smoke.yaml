@@ -1,4 +1,4 @@
-# A minute-long offline_online_iql run from the smoke pretraining.
+# A short offline_online_iql run from the smoke pretraining.
 extends: offline_online_iql.yaml
 name: offline_online_iql_smoke
 init_from: results/pretrain_iql_smoke

@@ -1,4 +1,4 @@
-# A minute-long offline_online_tqc run from the smoke pretraining.
+# A short offline_online_tqc run from the smoke pretraining.
 extends: offline_online_tqc.yaml
 name: offline_online_tqc_smoke
 init_from: results/pretrain_tqc_smoke

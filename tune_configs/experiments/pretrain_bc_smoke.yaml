@@ -1,4 +1,4 @@
-# A minute-long pretrain_bc on the smoke dataset.
+# A short pretrain_bc on the smoke dataset.
 extends: pretrain_bc.yaml
 name: pretrain_bc_smoke
 pretrain:

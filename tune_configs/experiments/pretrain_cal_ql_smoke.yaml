@@ -1,4 +1,4 @@
-# A minute-long pretrain_cal_ql on the smoke dataset.
+# A short pretrain_cal_ql on the smoke dataset.
 extends: pretrain_cal_ql.yaml
 name: pretrain_cal_ql_smoke
 pretrain:

@@ -1,4 +1,4 @@
-# A minute-long pretrain_cql on the smoke dataset.
+# A short pretrain_cql on the smoke dataset.
 extends: pretrain_cql.yaml
 name: pretrain_cql_smoke
 pretrain:

@@ -1,4 +1,4 @@
-# A minute-long pretrain_iql on the smoke dataset.
+# A short pretrain_iql on the smoke dataset.
 extends: pretrain_iql.yaml
 name: pretrain_iql_smoke
 pretrain:

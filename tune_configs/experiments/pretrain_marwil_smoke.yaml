@@ -1,4 +1,4 @@
-# A minute-long pretrain_marwil on the smoke dataset.
+# A short pretrain_marwil on the smoke dataset.
 extends: pretrain_marwil.yaml
 name: pretrain_marwil_smoke
 pretrain:

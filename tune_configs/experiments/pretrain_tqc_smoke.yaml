@@ -1,4 +1,4 @@
-# A minute-long pretrain_tqc on the smoke dataset.
+# A short pretrain_tqc on the smoke dataset.
 extends: pretrain_tqc.yaml
 name: pretrain_tqc_smoke
 pretrain:
