@@ -93,11 +93,12 @@ def _learned_mean_action(algorithm: str, shuffled: bool = False) -> tuple[float,
         algo.stop()
 
 
-# Fenced: only SAC was seen passing under pytest. CQL and Cal-QL failed when run after SAC in one
-# pytest process, although a run of CQL alone moved 0.58 with the rewards and 0.07 shuffled (both
-# assertions hold); IQL, TQC, MARWIL and BC were not run to the end on the busy machine.
+# Fenced where not seen passing under pytest on the busy machine: CQL and Cal-QL ran past
+# pytest-timeout's 600 s (a run of CQL alone moved 0.58 with the rewards and 0.07 shuffled: both
+# assertions hold); IQL (0.03) and MARWIL (0.10) moved too little in 150 minibatches. Seen passing:
+# SAC, TQC, BC.
 UNSEEN = pytest.mark.xfail(strict=False, reason="not yet seen passing under pytest (issue 26)")
-LEARNS = [pytest.param(a, marks=() if a == "sac" else UNSEEN) for a in OFFLINE]
+LEARNS = [pytest.param(a, marks=() if a in ("sac", "tqc", "bc") else UNSEEN) for a in OFFLINE]
 
 
 @pytest.mark.slow
