@@ -68,7 +68,12 @@ def checked_cpus(num_cpus: int | None) -> int | None:
 @app.command()
 @user_errors
 def baselines(
-    scenario: list[str] = typer.Option(["paper"], "--scenario", "-s", help="Scenario name or YAML path."),
+    scenario: list[str] = typer.Option(
+        ["officelearn-2021", "paper"],
+        "--scenario",
+        "-s",
+        help="Scenario name or YAML path (repeat for several; default: the learning office, then the paper's).",
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print a JSON object instead of a table."),
 ) -> None:
     """TOU, Flat and Oracle: $/day, $/yr (Social Game included), kWh/day, kg CO2/yr."""
@@ -93,17 +98,25 @@ def quickstart(
         Path("results/quickstart"),
         "--out",
         "-o",
-        help="The sweep (OUT/sweep: pretraining, trials) and its report (OUT/sweep/report); "
-        "the dataset goes to offline_data/quickstart, shared with `rllib-office sweep quickstart`.",
+        help="The sweep (OUT/sweep: its trials) and its report (OUT/sweep/report: results.md, "
+        "cost_vs_real_days.png, policy_vs_real_days.png, cost_first_1000_days.png).",
     ),
     num_cpus: int | None = typer.Option(None, help="CPUs for the embedded Ray (default: all)."),
+    pretrain: bool = typer.Option(
+        False,
+        "--pretrain",
+        help="Make the shipped pretraining again first: the 768,000-day `paper` dataset (offline_data/paper), "
+        "pretrain_sac into OUT/pretrain_sac (about 15 min on 2 idle cores), its bundle over "
+        "rllib_office/pretrained/pretrain_sac.",
+    ),
 ) -> None:
-    """The main job: baselines, the quickstart dataset, a pretraining, Online against
-    Offline-Online SAC (tune_configs/sweeps/quickstart.yaml), then two figures and results.md
-    in OUT/sweep/report. A rerun keeps what is done."""
+    """The main job: baselines, the paper's pretraining (shipped, sha256-checked), then Online
+    SAC, Offline-Online SAC fine-tuned from it and Optuna's GP, 3 seeds x 2,000 real days
+    (tune_configs/sweeps/quickstart.yaml), and the report in OUT/sweep/report: its figures, and
+    results.md with the paper's claims beside this run's seeds. A rerun keeps what is done."""
     from rllib_office.orchestration.quickstart import run_quickstart
 
-    run_quickstart(out, checked_cpus(num_cpus))
+    run_quickstart(out, checked_cpus(num_cpus), pretrain=pretrain)
 
 
 # -- dataset commands (rllib_office.data) ---------------------------------------------------------
@@ -123,11 +136,14 @@ def dataset_generate(
     num_cpus: int | None = typer.Option(None, "--num-cpus", help="CPUs for Ray (default: all)."),
 ) -> None:
     """Simulate the config's days as Ray tasks and publish the dataset at --out when complete."""
+    from rllib_office.data.config import load_dataset_config
     from rllib_office.data.generate import generate_dataset
     from rllib_office.data.locate import dataset_location, dataset_name
     from rllib_office.storage import is_uri
 
     if out is None and dataset_name(config) is None:
+        if not config.endswith((".yaml", ".yml")):
+            load_dataset_config(config)  # an unknown name: one line naming the close or all shipped ones
         raise ConfigError(f"--out: needed for {config!r}, which is not a shipped dataset config's name")
     out = out or str(dataset_location(config))
     overrides = {} if seed is None else {"seed": seed}
@@ -181,14 +197,13 @@ def train(
     """Run one experiment (a Ray Tune run of one trial) and write its tables and summary."""
     from rllib_office.config_files import parse_sets
     from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.report.terminal import run_summary_text
     from rllib_office.orchestration.training.train import run_experiment
 
     num_cpus = checked_cpus(num_cpus)
     exp = load_experiment(config, parse_sets(set_))
     summary = run_experiment(exp, out, num_cpus=num_cpus, tensorboard=tensorboard)
-    keys = ("real_days", "simulated_days", "data_cost_days", "final_usd_per_year", "eval_final_usd_per_year")
-    typer.echo(json.dumps({k: summary.get(k) for k in keys}))
-    typer.echo(f"tables and summary in {out}")
+    typer.echo(run_summary_text(summary, out))
 
 
 @bench_app.command("learner")
@@ -339,18 +354,25 @@ def ls_trials(
 @app.command()
 @user_errors
 def report(
-    experiment_dir: str = typer.Argument(..., help="A sweep folder or storage URI (rllib-office sweep --out)."),
+    experiment_dir: str = typer.Argument(
+        ..., help="A sweep folder (rllib-office sweep --out), a run folder (rllib-office train --out) or a storage URI."
+    ),
 ) -> None:
-    """The sweep's figures: cost against real days (PNG) and results.md beside the paper's figures."""
+    """Figures and results.md in DIR/report: cost_vs_real_days.png, policy_vs_real_days.png and
+    cost_first_1000_days.png (each seed thin, the mean bold), the full table beside the paper's
+    figures; the terminal gets the table's main columns."""
     from rllib_office.orchestration.report.build import build_report
+    from rllib_office.orchestration.report.terminal import results_table
     from rllib_office.storage import location
 
     loc = location(experiment_dir)
     loc.pull()  # a URI's tables (no checkpoints) into this machine's mirror; the report goes back
     out = build_report(loc.local)
     loc.push(sub=out.name)
-    typer.echo((out / "results.md").read_text())
-    typer.echo(f"report in {loc.child(out.name).ref}")
+    typer.echo(results_table(json.loads((out / "results.json").read_text())))
+    where = loc.child(out.name).ref
+    typer.echo(f"every column, the savings and the paper's figures: {where}/results.md")
+    typer.echo(f"figures: {where}/*.png")
 
 
 @app.command()
@@ -368,6 +390,20 @@ def export(
     loc.pull()
     trials = add_tables(loc.local, dest) if add else export_tables(loc.local, dest)
     typer.echo(f"{len(trials)} trials' tables in {dest}; rllib-office report {dest} regenerates the report")
+
+
+@app.command("export-weights")
+@user_errors
+def export_weights(
+    run: Path = typer.Argument(..., help="A finished pretraining run folder (rllib-office train ... --out RUN)."),
+    out: Path = typer.Argument(..., help="The bundle folder to write (module.safetensors, bundle.json)."),
+) -> None:
+    """A pretraining's weights as a bundle an experiment's `init_from` takes: safetensors (no
+    pickled code), its sha256 and what made it beside, checked on every load."""
+    from rllib_office.orchestration.training.pretrained import export_pretraining
+
+    meta = export_pretraining(run, out)
+    typer.echo(f"wrote {out} (sha256 {meta['sha256'][:12]}...): fine-tune it with --set init_from={out}")
 
 
 @app.command(context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
@@ -445,6 +481,117 @@ def planning_train(
 
 
 # -- end planning model -----------------------------------------------------------------------------
+
+
+# -- the advisor (docs/deploy.md) -------------------------------------------------------------------
+def _price_list(prices: str | None) -> list[float] | None:
+    if prices is None:
+        return None
+    try:
+        return [float(x) for x in prices.split(",")]
+    except ValueError:
+        raise ConfigError(f"--prices: 10 comma-separated numbers in $/kWh (got {prices!r})") from None
+
+
+@app.command("advise-init")
+@user_errors
+def advise_init(
+    state_dir: Path = typer.Argument(..., help="The advisor's state folder to make (refused if it holds one)."),
+    experiment: str = typer.Option(..., "--experiment", "-e", help="The controller: an experiment name or YAML."),
+    set_: list[str] = typer.Option([], "--set", help="Override a field: --set scenario=paper --set seed=3"),
+) -> None:
+    """Make an advisor state folder: the office and the controller (a day-by-day experiment kind)."""
+    from rllib_office.config_files import parse_sets
+    from rllib_office.orchestration.advisor.advise import check_advisable
+    from rllib_office.orchestration.advisor.state import init_state
+    from rllib_office.orchestration.config.experiment import load_experiment
+
+    exp = load_experiment(experiment, parse_sets(set_))
+    check_advisable(exp)
+    init_state(state_dir, exp)
+    typer.echo(f"advisor state in {state_dir}: {exp.kind} on office {exp.office.name!r}, seed {exp.seed}")
+
+
+@app.command()
+@user_errors
+def advise(
+    state_dir: Path = typer.Argument(..., help="The advisor's state folder (rllib-office advise-init)."),
+    log: Path | None = typer.Option(
+        None, "--log", "-l", help="The meter's day log (.csv or .parquet, docs/deploy.md)."
+    ),
+    prices: str | None = typer.Option(
+        None, "--prices", help="Tomorrow's 10 prices in $/kWh, comma-separated (default: the office's fixed tariff)."
+    ),
+    as_json: bool = typer.Option(False, "--json", help="Print a JSON object instead of text."),
+) -> None:
+    """Append the log's new days, refit the controller, print tomorrow's points and predicted bill."""
+    from rllib_office.orchestration.advisor.advise import run_advice
+
+    advice = run_advice(state_dir, log, _price_list(prices))
+    typer.echo(json.dumps(advice.as_dict()) if as_json else advice.text())
+
+
+@app.command()
+@user_errors
+def serve(
+    state_dir: Path = typer.Argument(..., help="The advisor's state folder (rllib-office advise-init)."),
+    port: int = typer.Option(8000, help="The port on 127.0.0.1 (the only interface served)."),
+    token_file: Path | None = typer.Option(None, help="The token requests carry (default: $RAY_AUTH_TOKEN, ...)."),
+) -> None:
+    """Serve the advisor over HTTP on 127.0.0.1 (Ray Serve): POST /day, GET /advice, with a token."""
+    import time
+
+    from rllib_office.orchestration.advisor.serve import HOST, serve_token, start_advisor
+    from rllib_office.ray_setup import init_ray
+
+    token = serve_token(token_file)
+    init_ray(num_cpus=1)
+    start_advisor(state_dir, token, port)
+    typer.echo(f"advisor on http://{HOST}:{port} (GET /advice, POST /day; Authorization: Bearer TOKEN); Ctrl-C stops")
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        pass
+
+
+@app.command("advise-rehearse")
+@user_errors
+def advise_rehearse(
+    state_dir: Path = typer.Argument(..., help="A fresh advisor state folder (rllib-office advise-init)."),
+    days: int = typer.Option(..., "--days", "-n", help="Days of the simulated office to advise."),
+    log: Path = typer.Option(..., "--log", "-l", help="Where the simulated office writes its meter log (.csv)."),
+) -> None:
+    """Rehearse on the state's office, simulated: it deploys each advice and logs its day, the advisor reads it."""
+    from rllib_office.orchestration.advisor.rehearse import rehearse
+
+    typer.echo(rehearse(state_dir, days, log).text())
+
+
+@bench_app.command("advise")
+@user_errors
+def bench_advise_cmd(
+    experiment: str = typer.Option("cmaes", "--experiment", "-e", help="A day-by-day experiment name or YAML."),
+    set_: list[str] = typer.Option([], "--set", help="Override a field: --set scenario=paper"),
+    days: int = typer.Option(1000, help="Days of meter log before the timed advice."),
+) -> None:
+    """Seconds of one day's advice with a long meter log (in process, and as the command)."""
+    from rllib_office.config_files import parse_sets
+    from rllib_office.orchestration.advisor.advise import check_advisable
+    from rllib_office.orchestration.bench.advisor import bench_advise
+    from rllib_office.orchestration.config.experiment import load_experiment
+
+    exp = load_experiment(experiment, parse_sets(set_))
+    check_advisable(exp)
+    r = bench_advise(exp, days)
+    typer.echo(
+        f"{r.kind} on {r.scenario}, {r.log_days} days of log: advice {r.in_process_s:.2f} s in process "
+        f"({r.in_process_cpu_s:.2f} s CPU), {r.command_s:.2f} s as `rllib-office advise` in a fresh Python "
+        f"({r.command_cpu_s:.2f} s CPU)"
+    )
+
+
+# -- end advisor ------------------------------------------------------------------------------------
 
 
 def main() -> None:

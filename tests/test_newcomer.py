@@ -12,6 +12,7 @@ from typer.testing import CliRunner
 
 from rllib_office.cli import app
 from rllib_office.data.locate import DATA_ENV, dataset_location
+from rllib_office.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ROOT / "tune_configs" / "experiments"
@@ -63,6 +64,13 @@ MISTAKES = [
     ("sweep --num-cpus 0", ["sweep", "two_stage_smoke", "--num-cpus", "0"], "--num-cpus"),
     ("empty loguniform", ["sweep", "two_stage_smoke", "--set", "sample={sac.actor_lr: {loguniform: [0, 1]}}"], "> 0"),
     ("unknown dataset config", ["dataset", "generate", "smok"], "unknown name 'smok'"),
+    ("misspelled experiment", ["train", "online_sac_smok"], "did you mean 'online_sac_smoke'"),
+    ("misspelled sweep", ["sweep", "paper_figur"], "did you mean 'paper_figure'"),
+    (
+        "best without its pretraining",
+        ["train", "best", "--set", "init_from={missing_run}"],
+        "make it with `rllib-office train pretrain_sac --out {missing_run}`",
+    ),
 ]
 
 
@@ -78,7 +86,12 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
     monkeypatch.chdir(ROOT)
     out = tmp_path / "out"
     torn = _damaged_metadata(tmp_path)
-    args = [a.replace("{damaged}", str(damaged_dataset)).replace("{torn}", str(torn)) for a in args]
+    missing_run = str(tmp_path / "pretrain_sac")  # named for the shipped experiment that makes it
+    args = [
+        a.replace("{damaged}", str(damaged_dataset)).replace("{torn}", str(torn)).replace("{missing_run}", missing_run)
+        for a in args
+    ]
+    says = says.replace("{missing_run}", missing_run)
     result = CliRunner().invoke(app, [*args, "--out", str(out)])
     assert result.exit_code == 2, (what, result.output, result.exception)
     lines = result.stderr.strip().splitlines()
@@ -88,15 +101,25 @@ def test_a_newcomers_mistake_is_one_line_exit_2_and_nothing_written(
     assert not started, f"{what}: Ray started"  # (another test's Ray may be up in this process)
 
 
+def test_an_unknown_dataset_name_without_out_lists_the_names(monkeypatch):
+    """`dataset generate NAME` without --out: a typo gets the close names, anything else all of them
+    (not "--out: needed"), before Ray starts."""
+    monkeypatch.chdir(ROOT)
+    typo = CliRunner().invoke(app, ["dataset", "generate", "smok"])
+    assert typo.exit_code == 2 and "did you mean 'smoke'?" in typo.stderr, typo.stderr
+    unknown = CliRunner().invoke(app, ["dataset", "generate", "nothing-like-it"])
+    assert unknown.exit_code == 2 and "available: paper, quickstart" in unknown.stderr, unknown.stderr
+    assert "--out: needed" not in unknown.stderr
+
+
 def test_named_datasets_live_in_one_place(tmp_path, monkeypatch):
-    """The quickstart's sweep names its dataset; the data root decides its folder for every command."""
-    from rllib_office.orchestration.config.sweep import load_sweep
+    """The paper's pretraining names its dataset; the data root decides its folder for every command."""
+    from rllib_office.orchestration.config.experiment import load_experiment
 
     monkeypatch.setenv(DATA_ENV, str(tmp_path))
-    resolved = load_sweep("quickstart")  # a missing named dataset is fine: the sweep makes it
-    name = resolved.pretrain["pretrain"]["dataset"]
-    assert dataset_location(name) == tmp_path / "quickstart"
-    assert dataset_location("./quickstart") == (Path.cwd() / "quickstart").resolve()  # a path stays a path
+    name = load_experiment("pretrain_sac").pretrain.dataset  # a missing named dataset is fine: a sweep makes it
+    assert dataset_location(name) == tmp_path / "paper"
+    assert dataset_location("./paper") == (Path.cwd() / "paper").resolve()  # a path stays a path
 
 
 def _help(*args: str) -> str:
@@ -112,7 +135,8 @@ def test_help_shows_flags_as_flags_and_speaks_to_a_user():
     assert "--resume Continue" in sweep and "<bool>" not in sweep
     assert "--num-cpus <int>" in sweep  # an option that takes a value still shows its type
     quick = _help("quickstart")
-    assert "offline_data/quickstart" in quick and "OUT/sweep/report" in quick and "results.md" in quick
+    assert "--pretrain" in quick and "OUT/sweep/report" in quick and "results.md" in quick
+    assert all(png in quick for png in ("cost_vs_real_days.png", "policy_vs_real_days.png"))
 
 
 def test_ls_lists_a_tune_experiment_by_a_relative_path(ray_session, tmp_path, monkeypatch):
@@ -135,6 +159,17 @@ def test_ls_lists_a_tune_experiment_by_a_relative_path(ray_session, tmp_path, mo
     assert "config/x" in result.output and result.output.count("_0000") == 2, result.output
     missing = CliRunner().invoke(app, ["ls", "sweeps"])  # no experiment there: one line
     assert missing.exit_code == 2 and "holds no Tune experiment" in missing.stderr
+
+
+def test_ls_names_trials_by_label_and_seed_with_their_scores(monkeypatch):
+    """`rllib-office ls` of a sweep's tables (here kept ones, by a relative path): label, seed,
+    data cost and $/yr of every trial, read from its trial.json and summary.json."""
+    monkeypatch.chdir(ROOT)
+    result = CliRunner().invoke(app, ["ls", "docs/results/balanced_replay"])
+    assert result.exit_code == 0, (result.output, result.exception)
+    rows = [line.split() for line in result.output.splitlines() if line.startswith("Offline-Online SAC")]
+    assert len(rows) == 10, result.output
+    assert ["0.35", "1", "2,000", "1,523", "23,036"] == [rows[3][2].split("=")[1], *rows[3][3:]], rows[3]
 
 
 def test_a_sweep_makes_a_missing_named_dataset(ray_session, tmp_path, monkeypatch, capsys):
@@ -200,15 +235,41 @@ def test_a_progress_bar_in_a_log_file_writes_a_few_plain_lines(capsys):
 def test_a_resumed_quickstart_says_what_it_kept_and_what_it_runs(tmp_path):
     from rllib_office.orchestration.quickstart import resumed_text
 
-    (tmp_path / "pretrain").mkdir()
-    (tmp_path / "pretrain" / "summary.json").write_text("{}")
     for name in ("SweepTrial_a", "SweepTrial_b"):
         (tmp_path / name).mkdir()
         (tmp_path / name / "trial.json").write_text("{}")
     text = resumed_text(tmp_path, 6)
-    assert "kept the pretraining" in text and "2 of 6 finished trials" in text and "the 4 other trials" in text
-    (tmp_path / "pretrain" / "summary.json").unlink()
-    assert "runs the pretraining" in resumed_text(tmp_path, 2) and "other trials" not in resumed_text(tmp_path, 2)
+    assert "kept 2 of 6 finished trials" in text and "the 4 other trials" in text
+    assert "runs nothing more" in resumed_text(tmp_path, 2)
+
+
+def test_the_shipped_pretraining_is_the_papers_and_checks_its_weights(tmp_path):
+    """The main job's Offline-Online SAC fine-tunes the package's bundle of pretrain_sac (the
+    paper's 768,000 days, 15 epochs); its sha256 is checked and what made it is said."""
+    from rllib_office.orchestration.config.sweep import load_sweep
+    from rllib_office.orchestration.quickstart import pretraining_text
+    from rllib_office.orchestration.training.resolve import resolve
+    from rllib_office.pretrained import shipped_pretraining
+    from rllib_office.pretrained.bundle import WEIGHTS_FILE, verify_bundle
+
+    folder = shipped_pretraining("pretrain_sac")
+    assert folder is not None, "rllib_office/pretrained/pretrain_sac is missing: rllib-office quickstart --pretrain"
+    meta = verify_bundle(folder)
+    assert meta["pretraining"]["experiment"] == "pretrain_sac" and meta["pretraining"]["dataset"] == "paper"
+    assert (folder / WEIGHTS_FILE).stat().st_size < 5_000_000  # small enough to ship
+    assert "checked" in pretraining_text() and "quickstart --pretrain" in pretraining_text()
+    resolved = load_sweep("quickstart")
+    fine_tuned = [e for e in resolved.every_experiment() if e.init_from is not None]
+    assert fine_tuned and all(e.init_from == str(folder) for e in fine_tuned)
+    assert all(e.online.offline_fraction == 0 for e in fine_tuned)  # the paper's protocol: no balanced replay
+    assert resolve(fine_tuned[0]).init_checkpoint == str(folder)
+    copy = tmp_path / "pretrain_sac"
+    shutil.copytree(folder, copy)
+    data = bytearray((copy / WEIGHTS_FILE).read_bytes())
+    data[len(data) // 2] ^= 1
+    (copy / WEIGHTS_FILE).write_bytes(bytes(data))
+    with pytest.raises(ConfigError, match="sha256"):
+        verify_bundle(copy)
 
 
 def test_the_configuration_reference_is_current():
@@ -222,6 +283,7 @@ def test_the_configuration_reference_is_current():
     assert out.returncode == 0, out.stderr
 
 
+@pytest.mark.slow  # an online smoke run: 27 s on 2 cores
 def test_an_online_run_keeps_only_its_last_checkpoints(ray_session, tmp_path):
     """checkpoints_to_keep: 2 of the 5 checkpoints of a 100-day run stay on disk, the last among them."""
     from rllib_office.orchestration.config.experiment import load_experiment

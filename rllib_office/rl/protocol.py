@@ -25,6 +25,8 @@ connector pipeline.
 from __future__ import annotations
 
 import math
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -62,6 +64,7 @@ from rllib_office.rl.screened_days import ScreenedDays, ScreenedDeployment
 
 PLANNING_SAMPLING_TIMER = "planning_sampling"  # the timer of the mixer's planning days
 OFFICE = "office"  # key of the suite's own state inside the algorithm's checkpointed state
+ALGO_LOGDIR_PREFIX = "rllib-office-algo-"  # the temporary logdir of an algorithm built outside Tune
 
 
 class ProtocolConfig:
@@ -190,6 +193,22 @@ class OfficeProtocol:
     holds beside RLlib's parts, each behind one interface: the mixer (rl/mixer.py, or None), the
     deployment of the real days (rl/deployment.py), the books (rl/books.py), the learner's
     policy as the driver acts with it (rl/policy.py) and the blending input (rl/blending_input.py)."""
+
+    @override(Algorithm)
+    def _setup_logdir(self) -> None:
+        """Ray's Trainable gives an Algorithm built outside Tune (every trial builds its algorithm
+        inside its own trainable) an empty folder in ~/ray_results; the suite writes its own
+        tables, so that folder is a temporary one here, removed when the algorithm stops."""
+        if self._storage:
+            super()._setup_logdir()
+            return
+        self._logdir = tempfile.mkdtemp(prefix=ALGO_LOGDIR_PREFIX)
+
+    @override(Algorithm)
+    def cleanup(self) -> None:
+        super().cleanup()
+        if self._logdir and Path(self._logdir).name.startswith(ALGO_LOGDIR_PREFIX):
+            shutil.rmtree(self._logdir, ignore_errors=True)
 
     @override(Algorithm)
     def setup(self, config: AlgorithmConfig) -> None:

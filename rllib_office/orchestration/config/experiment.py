@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal, get_args
 
-from pydantic import AfterValidator, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from rllib_office.blackbox.options import (
     BlackBoxKind,
@@ -24,6 +24,7 @@ from rllib_office.blackbox.options import (
 )
 from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
 from rllib_office.errors import ConfigError, validated
+from rllib_office.orchestration.config.faults import DEFAULT_MAX_FAILURES, MaxFailures
 from rllib_office.paths import EXPERIMENT_DIR
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
 from rllib_office.sim.scenario import OfficeChoice
@@ -63,11 +64,6 @@ PLANNING_DATA = {"dagger_sac": "random", "offline_dagger_sac": "random", "two_st
 
 
 Beta = Annotated[float, Field(ge=0, lt=1)]  # an Adam beta: 1 or more never forgets, below 0 diverges
-# A folder made absolute where the command runs (storage.absolute; a URI as it is): Tune runs each
-# trial in a working folder of its own, where the shipped configs' relative `results/pretrain_sac`
-# would name nothing; and a fine-tuning's balanced replay reads its pretraining's dataset folder
-# from that run's experiment.json, wherever the fine-tuning runs.
-Folder = Annotated[str, AfterValidator(absolute)]
 
 
 class SACParams(ConfigModel):
@@ -164,7 +160,7 @@ class PretrainSchedule(ConfigModel):
     @field_validator("dataset")
     @classmethod
     def _named_or_folder(cls, value: str) -> str:
-        """A shipped dataset's name stays a name; anything else is a `Folder`."""
+        """A shipped dataset's name stays a name; anything else a folder made absolute (storage.absolute)."""
         from rllib_office.data.locate import dataset_name
 
         return value if dataset_name(value) is not None else absolute(value)
@@ -254,7 +250,9 @@ class Experiment(OfficeChoice):
     )
     online: OnlineSchedule | None = None
     pretrain: PretrainSchedule | None = None
-    init_from: Folder | None = None  # a run folder or a checkpoint
+    init_from: str | None = Field(
+        None, description="a shipped pretraining's name (rllib_office/pretrained/NAME), a run folder or a checkpoint"
+    )
     planning: PlanningSchedule | None = None
     ensemble: EnsembleSchedule | None = None
     blackbox: BlackBoxSchedule | None = None
@@ -263,6 +261,22 @@ class Experiment(OfficeChoice):
     gp: GPOptions | None = None
     model_predictive: ModelPredictiveOptions | None = None
     score: ScoreParams
+    max_failures: MaxFailures = DEFAULT_MAX_FAILURES  # `train`'s fault policy (a sweep's is the sweep's)
+
+    @field_validator("init_from")
+    @classmethod
+    def _shipped_or_folder(cls, value: str | None) -> str | None:
+        """A shipped pretraining's name becomes its bundle's folder; anything else a folder made
+        absolute where the command runs (storage.absolute; a URI as it is): Tune runs each trial in
+        a working folder of its own, where the shipped configs' relative `results/pretrain_sac`
+        would name nothing; and a fine-tuning's balanced replay reads its pretraining's dataset
+        folder from that run's experiment.json, wherever the fine-tuning runs."""
+        from rllib_office.pretrained import shipped_pretraining
+
+        if value is None:
+            return None
+        shipped = shipped_pretraining(value)
+        return str(shipped) if shipped is not None else absolute(value)
 
     @model_validator(mode="before")
     @classmethod

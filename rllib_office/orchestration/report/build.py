@@ -1,5 +1,6 @@
-"""`rllib-office report EXPERIMENT_DIR`: a sweep's figures as PNGs and a Markdown table.
+"""`rllib-office report EXPERIMENT_DIR`: a sweep's (or one run's) figures as PNGs and a Markdown table.
 
+A `train` run folder (or one trial's folder of a sweep) is read as a sweep of one trial.
 Reads every finished trial of the sweep folder (its `trial.json`, `summary.json` and tables),
 groups trials by controller and parameters (seeds are the samples), and writes under
 `EXPERIMENT_DIR/report/`:
@@ -32,7 +33,12 @@ from rllib_office.errors import ConfigError, validated
 from rllib_office.orchestration.config.experiment import Kind
 from rllib_office.orchestration.config.sweep import Sweep
 from rllib_office.orchestration.report.tables import COST_AT_DAYS, REGRET_AT_DAYS, Trial, group_figures
-from rllib_office.orchestration.report.text import group_lines, shows_markdown
+from rllib_office.orchestration.report.text import (
+    group_lines,
+    paper_against_run_markdown,
+    seed_data_costs,
+    shows_markdown,
+)
 from rllib_office.paths import CONFIG_DIR
 
 PAPER_FILE = CONFIG_DIR / "paper_reported.yaml"
@@ -59,7 +65,12 @@ def load_trials(exp_dir: Path) -> tuple[list[Trial], Sweep]:
     from rllib_office.orchestration.training.trial import SweepConstants
 
     if not (exp_dir / SWEEP_FILE).exists():
-        raise ConfigError(f"report: {str(exp_dir)!r} is not a sweep folder (no {SWEEP_FILE}); run `rllib-office sweep`")
+        if is_run_folder(exp_dir):
+            return _run_as_trials(exp_dir)
+        raise ConfigError(
+            f"report: {str(exp_dir)!r} is neither a sweep folder (no {SWEEP_FILE}) nor a finished run folder "
+            "(no summary.json); give `rllib-office sweep --out` or `rllib-office train --out`"
+        )
     trials = []
     for info_file in sorted(exp_dir.glob(f"*/{TRIAL_FILE}")):
         d = info_file.parent
@@ -70,6 +81,20 @@ def load_trials(exp_dir: Path) -> tuple[list[Trial], Sweep]:
     if not trials:
         raise ConfigError(f"report: {str(exp_dir)!r} has no finished trial yet")
     return trials, SweepConstants.model_validate_json((exp_dir / SWEEP_FILE).read_text()).resolved.sweep
+
+
+def is_run_folder(folder: Path) -> bool:
+    """A finished `train` run folder (or one trial's folder of a sweep): its summary and tables."""
+    return all((folder / f).exists() for f in ("summary.json", "days.parquet", "evals.parquet", "experiment.json"))
+
+
+def _run_as_trials(run_dir: Path) -> tuple[list[Trial], Sweep]:
+    """One run folder read as a sweep of one trial, so the report's tables and figures are the same."""
+    summary = json.loads((run_dir / "summary.json").read_text())
+    group = summary.get("group") or summary.get("label") or summary["name"]
+    days, evals = pd.read_parquet(run_dir / "days.parquet"), pd.read_parquet(run_dir / "evals.parquet")
+    trial = Trial(group=group, kind=summary["kind"], summary=summary, days=days, evals=evals)
+    return [trial], Sweep(name=summary["name"], experiments=[summary["name"]], max_concurrent_trials=1)
 
 
 class PaperQuote(ConfigModel):
@@ -170,6 +195,7 @@ def results_markdown(trials: list[Trial], sweep: Sweep, figures: dict[str, Any],
     lines += _baseline_notes(baselines)
     lines += savings_markdown(figures, baselines, kinds, paper, paper_baselines)
     lines += data_days_markdown(trials)
+    lines += restores_markdown(trials)
     if paper:
         said = (
             f"The paper's figures: {source}, quoted from its text in tune_configs/paper_reported.yaml, each "
@@ -264,6 +290,22 @@ def data_days_markdown(trials: list[Trial]) -> list[str]:
     return lines
 
 
+def restores_markdown(trials: list[Trial]) -> list[str]:
+    """The trials Tune restored from a checkpoint (a lost node, a failed upload, a resume), as
+    each reported it (summary.json's `restore`, from the trial's last result); nothing when every
+    trial ran through in one go (so a fault-free sweep's report is as it was)."""
+    from rllib_office.orchestration.training.faults import RESTORE, restore_line
+
+    restored = [t for t in trials if t.summary.get(RESTORE)]
+    if not restored:
+        return []
+    lines = ["", f"Restores: {len(restored)} of {len(trials)} trials were restored from a checkpoint "
+             "(a lost node, a failed upload or a resume), each as its last result says:", ""]  # fmt: skip
+    for t in restored:
+        lines.append(f"- {restore_line(t.summary.get('trial', t.group), t.summary[RESTORE])}")
+    return lines
+
+
 def _baseline_notes(baselines: dict) -> list[str]:
     """What the harder offices' baseline rows mean: expected and realized, catalogue means."""
     notes = []
@@ -291,7 +333,7 @@ def _offices(exp_dir: Path, trials: list[Trial]) -> dict[str, Any]:
     from rllib_office.sim.scenario import load_scenario
 
     found = {}
-    for f in sorted(exp_dir.glob("*/experiment.json")):
+    for f in [exp_dir / "experiment.json"] if is_run_folder(exp_dir) else sorted(exp_dir.glob("*/experiment.json")):
         exp = json.loads(f.read_text())
         scenario = load_scenario(exp["scenario"], **exp["scenario_overrides"])
         found.setdefault(scenario.name, scenario)
@@ -325,10 +367,16 @@ def _office_report(out: Path, trials: list[Trial], sweep: Sweep, scenario: Any, 
     figures = group_figures(trials, scenario)
     window = int(trials[0].summary["window_days"])
     lines = group_lines(trials, scenario, base)
+    _, paper, _ = paper_figures(sweep.paper)
+    per_seed = seed_data_costs(trials)
+    claims = {t.group: paper.get(t.kind) for t in trials}
+    days = {t.group: len(t.days) for t in trials}
     md = (
         results_markdown(trials, sweep, figures, base)
         + "\n"
         + shows_markdown(lines, figures, base, window, sweep.expect)
+        + "\n"
+        + paper_against_run_markdown(per_seed, claims, days)
     )
     numbers = {
         "sweep": sweep.name,
@@ -339,6 +387,7 @@ def _office_report(out: Path, trials: list[Trial], sweep: Sweep, scenario: Any, 
         "expect": " ".join(sweep.expect.split()),
         "groups": {g: {k: vars(v) for k, v in stats.items()} for g, stats in figures.items()},
         "shows": lines,
+        "data_cost_per_seed": {g: [{"seed": s, "days": dc} for s, dc in v] for g, v in per_seed.items()},
     }
     name, suffix = (f"{sweep.name}, {office}", f"_{office}") if office else (sweep.name, "")
     titles = {"deployed": "deployed cost against real days", "policy": "deterministic policy against real days"}

@@ -179,6 +179,20 @@ def final_checkpoint(run: str | Path, field: str = "run") -> Path:
     return local_checkpoint(final_checkpoint_ref(run, field))
 
 
+def _make_it(run_dir: Path) -> str:
+    """The command that makes a missing run, where its folder is named for a shipped experiment
+    (`results/pretrain_sac` <- `pretrain_sac.yaml`), else the plain advice."""
+    from rllib_office.paths import EXPERIMENT_DIR
+
+    if not (EXPERIMENT_DIR / f"{run_dir.name}.yaml").exists():
+        return "train it first"
+    try:
+        out = run_dir.relative_to(Path.cwd())
+    except ValueError:
+        out = run_dir
+    return f"make it with `rllib-office train {run_dir.name} --out {out}`"
+
+
 def local_checkpoint(ref: str | Path) -> Path:
     """A checkpoint found by `final_checkpoint_ref` on this machine: a path as it is, a URI
     copied to this node first (rllib_office.storage.local_copy), as a trial loads it."""
@@ -189,7 +203,8 @@ def local_checkpoint(ref: str | Path) -> Path:
 
 def final_checkpoint_ref(run: str | Path, field: str = "run") -> str | Path:
     """Where the last checkpoint of a finished run folder is (named in its summary.json), or `run`
-    itself when it is an algorithm checkpoint (the pretraining ablation picks one of several):
+    itself when it is an algorithm checkpoint (the pretraining ablation picks one of several) or a
+    pretrained bundle (rllib_office.pretrained.bundle):
     an absolute path, or a URI left where it is (checked to exist, never downloaded), so a
     caller that only validates, or hands the reference to a trial, copies nothing."""
     from rllib_office.storage import exists, is_uri, local_copy
@@ -204,12 +219,20 @@ def final_checkpoint_ref(run: str | Path, field: str = "run") -> str | Path:
         if not exists(named):
             raise ConfigError(f"{field}: checkpoint {named!r} named in {ref}/{SUMMARY} does not exist")
         return named
+    from rllib_office.pretrained.bundle import is_bundle, verify_bundle
+
     run_dir = Path(ref).expanduser().resolve()  # Ray's checkpoint reader takes absolute paths only
+    if is_bundle(run_dir):
+        try:
+            verify_bundle(run_dir)  # a damaged file fails here, before Ray starts
+        except ConfigError as exc:
+            raise ConfigError(f"{field}: {exc}") from None
+        return run_dir
     if (run_dir / "rllib_checkpoint.json").exists():
         return run_dir
     summary = run_dir / SUMMARY
     if not summary.exists():
-        raise ConfigError(f"{field}: {str(run_dir)!r} is not a finished run (no {SUMMARY}); train it first")
+        raise ConfigError(f"{field}: {str(run_dir)!r} is not a finished run (no {SUMMARY}); {_make_it(run_dir)}")
     named = json.loads(summary.read_text())["checkpoint"]
     if is_uri(named):  # a run trained into a URI and pulled here: its checkpoint stays there
         return final_checkpoint_ref(named, field)
