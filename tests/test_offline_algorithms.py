@@ -24,14 +24,13 @@ from rllib_office.orchestration.training.train import run_experiment
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ROOT / "tune_configs" / "experiments"
-OFFLINE = ("sac", "cql", "cal_ql", "tqc", "iql", "marwil", "bc")
 ONLINE = ("cql", "cal_ql", "tqc", "iql")  # beside SAC, which test_train.py runs
 # Small networks and a high lr, so a few hundred updates on 2 shared cores tell learning apart.
 TINY = {
     "sac": {"hidden": [32, 32], "batch_size": 64, "actor_lr": 3e-3, "critic_lr": 3e-3, "initial_alpha": 0.1},
     "pretrain": {"updates_per_iteration": 50},
 }
-ITERATIONS = 3
+ITERATIONS = 2  # x 50 minibatches: SAC moves about 1.0, shuffled rewards below 0.1
 CHEAP = {"cql": {"num_actions": 2}}  # CQL's regularizer samples fewer actions per state (10 shipped)
 
 
@@ -93,12 +92,10 @@ def _learned_mean_action(algorithm: str, shuffled: bool = False) -> tuple[float,
         algo.stop()
 
 
-# Fenced where not seen passing under pytest on the busy machine: CQL and Cal-QL ran past
-# pytest-timeout's 600 s (a run of CQL alone moved 0.58 with the rewards and 0.07 shuffled: both
-# assertions hold); IQL (0.03) and MARWIL (0.10) moved too little in 150 minibatches. Seen passing:
-# SAC, TQC, BC.
-UNSEEN = pytest.mark.xfail(strict=False, reason="not yet seen passing under pytest (issue 26)")
-LEARNS = [pytest.param(a, marks=() if a in ("sac", "tqc", "bc") else UNSEEN) for a in OFFLINE]
+# The algorithms seen learning the bandit in 100 minibatches. Not here: IQL (0.03 in 150
+# minibatches, its expectile value net and advantage-weighted actor move slowly at this lr) and
+# MARWIL (0.10 in 150): a bar they pass would be one the shuffled rewards pass too.
+LEARNS = ("sac", "tqc", "cql", "cal_ql", "bc")
 
 
 @pytest.mark.slow
@@ -205,12 +202,15 @@ SHORT = {"online": {"real_days": 40, "learning_starts_days": 20, "eval_every_day
 @pytest.mark.parametrize("algorithm", ONLINE)
 def test_every_algorithm_writes_the_suites_day_and_evaluation_tables(ray_session, algorithm, tmp_path):
     options = {k: v for k, v in _pretraining(algorithm).model_dump().items() if k in ("cql", "iql", "tqc")}
-    exp = load_experiment("online_sac_smoke", {**TINY, **SHORT, "algorithm": algorithm, **options})
+    exp = load_experiment("online_sac_smoke", {"sac": TINY["sac"], **SHORT, "algorithm": algorithm, **options})
     summary = run_experiment(exp, tmp_path / "run", progress=False)
     days = pd.read_parquet(tmp_path / "run" / "days.parquet")
     evals = pd.read_parquet(tmp_path / "run" / "evals.parquet")
     assert list(days.columns) == list(DAY_COLUMNS) and days["day"].tolist() == list(range(40))
-    assert evals["real_days"].tolist() == [20, 40]
+    # An evaluation row is a day row at the real-day count it was taken at: after the first
+    # iteration (day 0's policy has a row, control/evaluation.py), then every eval_every_days.
+    first = exp.online.days_per_iteration
+    assert list(evals.columns) == list(DAY_COLUMNS) and evals["day"].tolist() == [first, 20, 40]
     assert summary["real_days"] == 40
 
 

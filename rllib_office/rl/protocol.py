@@ -129,9 +129,14 @@ class ProtocolConfig:
         planning: dict[str, Any] | None = NotProvided,
         offline_replay: dict[str, Any] | None = NotProvided,
         transition_buffer_class: type[TransitionReplayBuffer] = NotProvided,
+        replay_buffer_config: dict[str, Any] = NotProvided,
         **kwargs: Any,
     ) -> ProtocolConfig:
         super().training(**kwargs)
+        # Taken here for every algorithm, not passed on: RLlib's IQL, MARWIL and BC take no
+        # replay_buffer_config, yet online their real days go into the suite's buffer of this capacity.
+        if replay_buffer_config is not NotProvided:
+            self.replay_buffer_config = {**self.replay_buffer_config, **replay_buffer_config}
         given = {
             "updates_per_day": updates_per_day,
             "learning_starts_days": learning_starts_days,
