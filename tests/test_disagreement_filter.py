@@ -92,6 +92,7 @@ def test_the_filter_drops_exactly_the_days_whose_spread_is_above_its_threshold(s
     assert mixer.filtered_days == int(above.sum())
     assert mixer.planning_days == int((~above).sum())
     # A threshold above every day's spread keeps them all; below every one, none.
-    assert _sampled(settings, module, ensemble, float(spread.max()), real_days)[0].filtered_days == 0
+    # (strictly above: at the maximum itself, the code's spread and the closed form's differ by ulps)
+    assert _sampled(settings, module, ensemble, float(spread.max()) * (1 + 1e-9), real_days)[0].filtered_days == 0
     none, nothing = _sampled(settings, module, ensemble, float(spread.min()) / 2, real_days)
     assert nothing is None and none.filtered_days == len(spread) and none.planning_days == 0
