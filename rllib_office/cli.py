@@ -325,7 +325,7 @@ def sweep(
     from rllib_office.config_files import parse_sets
     from rllib_office.orchestration.config.sweep import load_sweep
     from rllib_office.orchestration.training.sweep import SweepIncomplete, run_sweep
-    from rllib_office.storage import location
+    from rllib_office.storage import StorageUnavailable, location
 
     num_cpus = checked_cpus(num_cpus)
     resolved = load_sweep(config, parse_sets(set_))
@@ -334,6 +334,9 @@ def sweep(
         trials = run_sweep(resolved, out, resume=resume, num_cpus=num_cpus, tensorboard=tensorboard)
     except SweepIncomplete as exc:
         typer.echo(f"rllib-office: sweep incomplete: {exc}", err=True)
+        raise typer.Exit(1) from None
+    except StorageUnavailable as exc:  # outside the trials' push (a pull, a listing): the same resume
+        typer.echo(f"rllib-office: sweep incomplete: {exc}; once it answers, continue with --resume", err=True)
         raise typer.Exit(1) from None
     typer.echo(f"{len(trials)} trials finished in {location(out).ref}; next: rllib-office report {out}")
 

@@ -29,15 +29,18 @@ from rllib_office.errors import ConfigError
 from rllib_office.orchestration.config.faults import DEFAULT_MAX_FAILURES
 
 SAC_DAYS, BLACKBOX_DAYS = 60, 40
+# The lost-node sweep's SAC trials: long enough that one is still running on the worker node past
+# its second checkpoint when the test looks (at 60 days a quiet machine finished them first).
+LOST_NODE_SAC_DAYS = 300
 DAYS_PER_ITERATION = 10  # both kinds' (tune_configs/experiments/online_sac.yaml, blackbox_protocol.yaml)
 CHECKPOINT_EVERY = 1  # iterations: a lost trial restores from its last 10 days at most
 OUTAGE_S = 8.0  # the storage outage the sweep rides out (Tune restarts the trials it failed)
 
 
-def _experiments() -> list[dict]:
+def _experiments(sac_days: int = SAC_DAYS) -> list[dict]:
     """SAC smoke and random search, shortened, a checkpoint every iteration (all kept)."""
     keep = {"checkpoint_every_iterations": CHECKPOINT_EVERY}
-    sac = {"real_days": SAC_DAYS, "learning_starts_days": 20, "eval_every_days": 30, **keep,
+    sac = {"real_days": sac_days, "learning_starts_days": 20, "eval_every_days": 30, **keep,
            "checkpoints_to_keep": own_session.KEEP_ALL}  # fmt: skip
     return [
         {"config": "online_sac_smoke", "overrides": {"online": sac}},
@@ -45,9 +48,9 @@ def _experiments() -> list[dict]:
     ]
 
 
-def _fault_sweep(path: Path, name: str) -> Path:
+def _fault_sweep(path: Path, name: str, sac_days: int = SAC_DAYS) -> Path:
     """4 trials: both kinds, 2 seeds each, one trial a node (1 CPU each)."""
-    data = {"name": name, "experiments": _experiments(), "grid": {"seed": [0, 1]}, "max_concurrent_trials": 2,
+    data = {"name": name, "experiments": _experiments(sac_days), "grid": {"seed": [0, 1]}, "max_concurrent_trials": 2,
             "resources_per_trial": {"cpu": 1}}  # fmt: skip
     path.write_text(yaml.safe_dump(data))
     return path
@@ -150,7 +153,7 @@ def test_a_sweep_that_loses_its_worker_node_finishes_on_the_head_with_every_day_
 
     out = root / "lost"
     log = tmp_path / "lost.log"
-    cmd = [*cli, "sweep", str(_fault_sweep(tmp_path / "lost.yaml", "lost")), "--out", str(out)]
+    cmd = [*cli, "sweep", str(_fault_sweep(tmp_path / "lost.yaml", "lost", LOST_NODE_SAC_DAYS)), "--out", str(out)]
     driver = own_session.start(cmd, env, cwd=ROOT, stdout=open(log, "w"), stderr=subprocess.STDOUT)
     killed: dict = {}
     try:
@@ -189,7 +192,7 @@ def test_a_sweep_that_loses_its_worker_node_finishes_on_the_head_with_every_day_
     assert f"{lost['trial']}: restored from {r['checkpoint']}" in text  # the sweep's output says so
     for t in trials:
         days = pd.read_parquet(out / t["trial"] / "days.parquet")["day"].tolist()
-        want = SAC_DAYS if t["experiment"].startswith("online_sac") else BLACKBOX_DAYS
+        want = LOST_NODE_SAC_DAYS if t["experiment"].startswith("online_sac") else BLACKBOX_DAYS
         assert days == list(range(want)), t["trial"]  # each day exactly once
 
     # The uninterrupted run of each restored trial: `train` of its experiment.json, on the head node.
