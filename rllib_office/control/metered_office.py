@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from rllib_office.sim.env import day_info
 from rllib_office.sim.office import Office
 from rllib_office.sim.scenario import HOURS, Scenario
 
@@ -64,16 +65,7 @@ class MeteredOffice:
         self.advised_points = self.office.points_from_action(np.asarray(action)[None, :])[0]
         demand = kwh / self._kwh_per_wh  # the mean worker's Wh, as the bill counts the office
         out = self.office.outcome(points[None, :], demand[None, :], self._prices)
-        info = {
-            "points": points,
-            "demand_wh": demand,
-            "energy_kwh": out.energy_kwh.item(),
-            "cost_usd": out.cost_usd.item(),
-            "co2_kg": out.co2_kg.item(),
-            "penalty": out.penalty.item(),
-            "day": self._day,
-            "profile": self._profile,
-        }
+        info = day_info(out, points, demand, self._day, self._profile)
         self._prev_demand = demand / self.scenario.baseline
         self._day += 1
         terminated = self._day >= self.scenario.episode_days

@@ -17,6 +17,21 @@ ENV_ID = "rllib_office/OfficeLearn-v0"
 PREV_DEMAND_MAX = float(HOURS)
 
 
+
+def day_info(out: Any, points: np.ndarray, demand: np.ndarray, day: int, profile: Any) -> dict[str, Any]:
+    """The `info` of one day's `step`, from its outcome (a one-day `Office.outcome`): the same
+    keys whether the simulator made the day or a meter log did (control.metered_office)."""
+    return {
+        "points": points,
+        "demand_wh": demand,
+        "energy_kwh": out.energy_kwh.item(),
+        "cost_usd": out.cost_usd.item(),
+        "co2_kg": out.co2_kg.item(),
+        "penalty": out.penalty.item(),
+        "day": day,
+        "profile": profile,
+    }
+
 class OfficeEnv(gym.Env):
     """A price controller sets tomorrow's 10 hourly points for an office playing a Social Game.
 
@@ -168,16 +183,7 @@ class OfficeEnv(gym.Env):
         them (rllib_office.control.meter_export: a simulated office's meter log)."""
         out = self._day_outcome(np.asarray(points, np.float64).reshape(1, HOURS))
         demand = out.demand_wh[0]
-        info = {
-            "points": out.points[0],
-            "demand_wh": demand,
-            "energy_kwh": out.energy_kwh.item(),
-            "cost_usd": out.cost_usd.item(),
-            "co2_kg": out.co2_kg.item(),
-            "penalty": out.penalty.item(),
-            "day": self._day,
-            "profile": self._profile,
-        }
+        info = day_info(out, out.points[0], demand, self._day, self._profile)
         self._prev_demand = demand / self.scenario.baseline
         self._day += 1
         self._draw_profile()
