@@ -102,6 +102,7 @@ BAD_LOGS = [
     ("points above 10", lambda f: _break(f, 6, POINTS[7], 10.5), 7, POINTS[7], "outside [0, 10]"),
     ("negative points", lambda f: _break(f, 6, POINTS[0], -0.1), 7, POINTS[0], "outside [0, 10]"),
     ("an accepted day changed", lambda f: _break(f, 0, KWH[5], float(f.loc[0, KWH[5]]) + 1), 1, KWH[5], "as accepted"),
+    ("a column named twice", lambda f: f.rename(columns={KWH[1]: KWH[0]}), None, KWH[0], "named twice"),
 ]
 
 
@@ -211,3 +212,32 @@ def test_the_documented_example_log_is_accepted(tmp_path: Path) -> None:
     result = CliRunner().invoke(app, ["advise", str(folder), "--log", str(example), "--json"])
     assert result.exit_code == 0, result.output
     assert '"new_days": 5' in result.stdout and Advisor(folder).days.dates[-1] == "2025-01-10"
+
+
+def test_advise_command_loads_only_what_its_controller_needs(tmp_path: Path) -> None:
+    """`rllib-office advise` in a fresh Python, on a random-search state: the day's command loads
+    no Ray, torch or BoTorch (the controller needs none), no pandas (a CSV log is read with
+    `csv`) and no scipy.optimize (the oracle's; TOU's points need none), which were most of its
+    cold start's CPU seconds (docs/deploy.md, "How fast")."""
+    import json
+    import subprocess
+    import sys
+
+    folder, log, _ = _state_with_days(tmp_path, 3)
+    code = (
+        "import json, runpy, sys\n"
+        f"sys.argv = ['rllib-office', 'advise', {str(folder)!r}, '--log', {str(log)!r}]\n"
+        "try:\n"
+        "    runpy.run_module('rllib_office', run_name='__main__')\n"
+        "except SystemExit as exc:\n"
+        "    assert not exc.code, exc.code\n"
+        "print(json.dumps(sorted(sys.modules)))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert "tomorrow's points" in out.stdout
+    loaded = set(json.loads(out.stdout.strip().splitlines()[-1]))
+    heavy = ("ray", "torch", "botorch", "pandas", "scipy.optimize")
+    found = sorted(m for m in loaded if any(m == h or m.startswith(h + ".") for h in heavy))
+    assert not found, found[:10]
+    assert "rllib_office.blackbox.search" in loaded  # the controller itself was loaded and ran

@@ -10,22 +10,28 @@ One row per working day, in date order:
   day (a real-time-price office); on a fixed-tariff office they may be left out, and where given
   they must be that tariff.
 CSV (`.csv`) or Parquet (`.parquet`). A bad row is refused in one line naming the file, the row
-(1 is the first day under the header) and the column, before anything is changed. Pure pandas.
+(1 is the first day under the header) and the column, before anything is changed. A CSV log is
+read with the standard library's `csv` (every cell a string, parsed by `float`), so the daily
+command loads no pandas; Parquet is read by pandas.
 """
 
 from __future__ import annotations
 
+import csv
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from datetime import date as Date
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from rllib_office.errors import ConfigError
 from rllib_office.sim.scenario import HOURS, Scenario
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 CLOCK_HOURS = tuple(range(8, 8 + HOURS))  # hour index 0..9 is 08:00..17:00 (docs/simulator.md)
 DATE = "date"
@@ -67,6 +73,8 @@ class MeterDays:
 
     def frame(self) -> pd.DataFrame:
         """The days as a log table (COLUMNS), e.g. to write a log file."""
+        import pandas as pd
+
         data: dict[str, Any] = {DATE: list(self.dates)}
         for cols, values in ((POINTS, self.points), (KWH, self.kwh), (PRICES, self.prices)):
             data.update({c: values[:, i] for i, c in enumerate(cols)})
@@ -83,20 +91,42 @@ def write_day_log(days: MeterDays, path: str | Path) -> None:
         frame.to_csv(path, index=False)
 
 
-def _raw(path: Path) -> pd.DataFrame:
+Table = Mapping[str, Sequence[Any]]  # column -> its cells, row by row (all columns as long)
+
+
+def _raw(path: Path) -> Table:
+    """The file's cells by column: a CSV's as strings (`csv`), a Parquet file's as pandas reads them."""
     if not path.is_file():
         raise ConfigError(f"{path}: no such log file")
     if path.suffix == ".parquet":
+        import pandas as pd
+
         try:
-            return pd.read_parquet(path)
+            return pd.read_parquet(path).to_dict("list")
         except Exception as exc:  # a damaged file: pyarrow's own error, in one line
             raise ConfigError(f"{path}: not a readable Parquet file ({type(exc).__name__}: {exc})") from None
     if path.suffix != ".csv":
         raise ConfigError(f"{path}: a day log is a .csv or .parquet file")
     try:
-        return pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
-    except Exception as exc:
+        with path.open(newline="", encoding="utf-8-sig") as f:
+            rows = [r for r in csv.reader(f, skipinitialspace=True) if r]  # a blank line is no day
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
         raise ConfigError(f"{path}: not a readable CSV file ({type(exc).__name__}: {exc})") from None
+    if not rows:
+        raise ConfigError(f"{path}: not a readable CSV file (empty: no header line)")
+    header, body = rows[0], rows[1:]
+    named = set()
+    for name in header:
+        if name in named:
+            raise ConfigError(f"{path}: column {name}: named twice in the header (one column each)")
+        named.add(name)
+    table: dict[str, list[Any]] = {name: [] for name in header}
+    for i, cells in enumerate(body, start=1):
+        if len(cells) > len(header):
+            raise ConfigError(f"{path}: row {i}: {len(cells)} cells under a header of {len(header)} columns")
+        for name, cell in zip(header, [*cells, *[None] * (len(header) - len(cells))], strict=True):
+            table[name].append(cell)  # a short row's missing cells are empty (None)
+    return table
 
 
 def _number(cell: Any) -> float | None:
@@ -118,31 +148,32 @@ def read_day_log(path: str | Path, scenario: Scenario) -> MeterDays:
     return check_day_log(_raw(path), path, scenario)
 
 
-def check_day_log(raw: pd.DataFrame, path: str | Path, scenario: Scenario) -> MeterDays:
-    """Days given as a table of the log's columns (a file's, or a request's rows), checked; errors
-    name `path` (the file, or where the rows came from), the row and the column."""
+def check_day_log(raw: Table, path: str | Path, scenario: Scenario) -> MeterDays:
+    """Days given as a table of the log's columns (column -> cells: a file's, or a request's
+    rows), checked; errors name `path` (the file, or where the rows came from), the row and the
+    column."""
     rtp = scenario.tariffs is not None
     needed = (DATE, *POINTS, *KWH, *(PRICES if rtp else ()))
     for column in needed:
-        if column not in raw.columns:
+        if column not in raw:
             what = (
                 f"missing: office {scenario.name!r} has a tariff that changes by day: each day needs its 10 prices"
                 if column in PRICES
                 else "missing (a day log has date, points_08..points_17, kwh_08..kwh_17 and price_08..price_17)"
             )
             raise ConfigError(f"{path}: column {column}: {what}")
-    unknown = sorted(set(raw.columns) - set(COLUMNS))
+    unknown = sorted(set(raw) - set(COLUMNS))
     if unknown:
         raise ConfigError(f"{path}: column {unknown[0]}: not a day log column (allowed: {', '.join(COLUMNS)})")
-    has_prices = [c for c in PRICES if c in raw.columns]
+    has_prices = [c for c in PRICES if c in raw]
     if has_prices and len(has_prices) < HOURS:
-        missing = next(c for c in PRICES if c not in raw.columns)
+        missing = next(c for c in PRICES if c not in raw)
         raise ConfigError(f"{path}: column {missing}: missing (prices are all 10 hours or none)")
-    n = len(raw)
+    n = len(raw[DATE])
     points, kwh, prices = np.zeros((n, HOURS)), np.zeros((n, HOURS)), np.zeros((n, HOURS))
     dates: list[str] = []
     seen: dict[str, int] = {}
-    cells = raw.to_dict("list")
+    cells = raw
     pmax = scenario.points_max
     fixed = None if rtp else np.asarray(scenario.tariff, np.float64)
     for i in range(n):
@@ -182,7 +213,7 @@ def check_day_log(raw: pd.DataFrame, path: str | Path, scenario: Scenario) -> Me
 
 
 def _date(cell: Any, where: str) -> str:
-    if isinstance(cell, (pd.Timestamp, Date)):
+    if isinstance(cell, Date):  # a Parquet date or timestamp (pandas' Timestamp is a datetime)
         return cell.strftime("%Y-%m-%d")
     text = "" if cell is None else str(cell).strip()
     if not text:

@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 # Columns of DIR/days.parquet and of DIR/evals.parquet (the README documents them).
 DAY_COLUMNS = ("day", "iteration", "points", "cost_usd", "energy_kwh", "co2_kg", "reward", "penalty")
@@ -44,6 +46,8 @@ class RowLog:
             self._rows[c].append(row[c])
 
     def frame(self) -> pd.DataFrame:
+        import pandas as pd  # here: a controller's day-by-day work (the advisor's command) needs no pandas
+
         df = pd.DataFrame({c: self._rows[c] for c in self.columns})
         if len(df):
             df["points"] = [np.asarray(p, np.float64) for p in df["points"]]

@@ -10,10 +10,12 @@ import json
 import os
 from collections.abc import Callable
 from dataclasses import asdict
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from rllib_office.sim.oracle import OracleSettings
 from rllib_office.sim.scenario import Scenario
+
+if TYPE_CHECKING:
+    from rllib_office.sim.oracle import OracleSettings
 
 CACHE_VERSION = 4  # bump when a kernel or a search changes what a cached figure would be
 Figures = dict[str, dict[str, Any]]  # controller -> its BaselineResult's fields, as JSON holds them

@@ -22,16 +22,18 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from rllib_office.sim.baseline_cache import cached, content_hash
 from rllib_office.sim.kpi import annual_co2_kg, annual_cost_usd
 from rllib_office.sim.office import DayOutcome, Office
-from rllib_office.sim.oracle import Found, OracleSettings, exhaustive_many, search_for
 from rllib_office.sim.responses import ORDER_ONLY
 from rllib_office.sim.scenario import HOURS, Scenario, load_scenario
+
+if TYPE_CHECKING:  # the oracle (scipy.optimize, half a second to import) loads where a baseline is computed
+    from rllib_office.sim.oracle import Found, OracleSettings
 
 
 def tou_action(scenario: Scenario, tariff: np.ndarray | None = None) -> np.ndarray:
@@ -98,6 +100,8 @@ def oracle(
     the office); never worse than TOU or the flat signal.
 
     `found`: a search already run (the catalogue's shared exhaustive pass), checked the same way."""
+    from rllib_office.sim.oracle import OracleSettings, search_for
+
     settings = settings or OracleSettings()
     if found is None:
         found = search_for(office.scenario)(office, settings, tou_points(office.scenario))
@@ -138,6 +142,8 @@ def _mean_result(scenario: Scenario, rows: list[BaselineResult], social_game: bo
 
 def _catalogue_baselines(scenario: Scenario, settings: OracleSettings) -> dict[str, BaselineResult]:
     """TOU, Flat, the oracle and the best fixed points vector per profile; their catalogue means."""
+    from rllib_office.sim.oracle import exhaustive_many, search_for
+
     cat = scenario.tariff_catalogue
     tariffs = np.vstack([cat, cat.mean(axis=0)])  # the last: the catalogue's mean tariff
     fixed = [load_scenario(scenario, tariffs=None, tariff_usd_per_kwh=g.tolist()) for g in tariffs]
@@ -206,6 +212,8 @@ def all_baselines(scenario: Scenario, settings: OracleSettings | None = None) ->
     The paper's offices take seconds (an exhaustive search over 10! orderings), so they are
     never cached on disk, but kept for the process by content: a report calls this per office
     and per trial, and a test process for every kept sweep."""
+    from rllib_office.sim.oracle import OracleSettings
+
     settings = settings or OracleSettings()
     if scenario.noise is None and scenario.mix is None and scenario.tariffs is None:
         key = content_hash(scenario, settings)

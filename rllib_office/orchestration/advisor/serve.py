@@ -109,7 +109,7 @@ class AdvisorApp:
             rows = body if isinstance(body, list) else [body]
             if not rows or not all(isinstance(r, dict) for r in rows):
                 raise ConfigError("POST /day: the body is an object of the log's columns, or a list of them")
-            days = check_day_log(pd.DataFrame(rows), "POST /day", advisor.scenario)
+            days = check_day_log(pd.DataFrame(rows).to_dict("list"), "POST /day", advisor.scenario)
             if advisor.accept(days, "POST /day"):
                 advisor.save()
         return advisor.advise(tariff, profile).as_dict()

@@ -14,7 +14,6 @@ from typing import Any
 
 from rllib_office.control.controller import Controller
 from rllib_office.orchestration.config.experiment import BLACKBOX_KINDS, NEEDS, NO_SAC_KINDS, PLANNING_DATA, Experiment
-from rllib_office.orchestration.scoring import data_days_account
 from rllib_office.orchestration.training.resolve import ResolvedExperiment
 from rllib_office.sim.scenario import Scenario
 
@@ -61,6 +60,8 @@ def _composite_bo(run: ResolvedExperiment) -> Controller:
 
 def _data_days_scores(exp: Experiment, scenario: Scenario, tou_usd_per_day: float) -> dict[str, Any]:
     """DAgger's random planning-model data days are billed outside SAC: what they cost."""
+    from rllib_office.orchestration.scoring import data_days_account  # pandas: not for a controller's build
+
     return {"data_days_account": data_days_account(exp, scenario, tou_usd_per_day)}
 
 
