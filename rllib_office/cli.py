@@ -508,9 +508,11 @@ def advise_init(
     from rllib_office.orchestration.advisor.advise import check_advisable
     from rllib_office.orchestration.advisor.state import init_state
     from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.training.resolve import resolve
 
     exp = load_experiment(experiment, parse_sets(set_))
     check_advisable(exp)
+    resolve(exp)  # a checkpoint or dataset it names and cannot find: one line now, not on the first evening
     init_state(state_dir, exp)
     typer.echo(f"advisor state in {state_dir}: {exp.kind} on office {exp.office.name!r}, seed {exp.seed}")
 

@@ -51,6 +51,14 @@ WHY = {
     "plan": "the plan passed the screen: its pessimistic saving over TOU is at least zero",
     "mean_plan": "the exploring plan failed the screen; the members' mean plan passed it",
     "tou": "no plan passed the screen: TOU's points",
+    "unscreened": "before the ensemble's first fit the screen has no model yet: the trained policy's deterministic "
+    "action, unscreened (TOU's points the next day, so the first fit sees both)",
+    "first_days_tou": "before the ensemble's first fit the screen has no model yet: TOU's points, every other day, "
+    "so the first fit sees both the policy's points and TOU's",
+    "policy": "the trained policy's deterministic action passed the screen: its pessimistic saving over TOU is at "
+    "least zero",
+    "screened_out": "the trained policy's deterministic action failed the screen (its pessimistic saving over TOU is "
+    "below zero): TOU's points",
 }
 
 
@@ -60,7 +68,8 @@ def check_advisable(exp: Experiment) -> None:
     if exp.kind not in NO_SAC_KINDS:
         raise ConfigError(
             f"experiment {exp.name!r}: kind {exp.kind!r} is an RLlib SAC run; the advisor drives the day-by-day "
-            f"kinds ({', '.join(NO_SAC_KINDS)})"
+            f"kinds ({', '.join(NO_SAC_KINDS)}); a trained SAC policy is advised as kind 'screened_policy' with "
+            "init_from: its run, checkpoint or bundle"
         )
 
 
@@ -251,7 +260,8 @@ class Advisor:
         if hasattr(policy, "member_bills") and online is not None and online.ensemble is not None:
             bills = policy.member_bills(np.stack([action, tou]), tariff)  # (K, 2)
             source = f"ensemble of {bills.shape[0]} members"
-            bound = float(policy.screen.bounds(bills[:, :1], bills[:, 1])[0])
+            # TOU's points against themselves bound nothing (0 by construction): no bound then
+            bound = None if np.array_equal(action, tou) else float(policy.screen.bounds(bills[:, :1], bills[:, 1])[0])
             return Bill.of(bills[:, 0], source), Bill.of(bills[:, 1], source), bound
         return self._logged_bill(points, tariff), self._logged_bill(tou_points, tariff), None
 

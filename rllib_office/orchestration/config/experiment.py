@@ -28,6 +28,7 @@ from rllib_office.orchestration.config.faults import DEFAULT_MAX_FAILURES, MaxFa
 from rllib_office.paths import EXPERIMENT_DIR
 from rllib_office.planning.bo_options import CompositeBOOptions
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
+from rllib_office.rl.screened_policy_options import ScreenedPolicyOptions
 from rllib_office.sim.scenario import OfficeChoice
 from rllib_office.storage import absolute
 
@@ -51,14 +52,16 @@ NEEDS: dict[str, tuple[str, ...]] = {
     "offline_reverse_dagger_sac": ("online", "ensemble", "init_from"),
     "model_predictive": ("model_predictive",),
     "composite_bo": ("composite_bo",),
+    "screened_policy": ("screened_policy", "init_from"),
 }
 Kind = Literal[tuple(NEEDS)]  # NEEDS' keys, spelled once
 # The black-box controllers (rllib_office.blackbox): an Optuna sampler deploys one candidate a day.
 BLACKBOX_KINDS: tuple[str, ...] = get_args(BlackBoxKind)
-# The day-policy kinds without SAC: the black-box searches and model-predictive control.
-NO_SAC_KINDS: tuple[str, ...] = (*BLACKBOX_KINDS, "model_predictive", "composite_bo")
-# The kinds that plan against the day's tariff, which the observation must show.
-PLANNING_KINDS: tuple[str, ...] = ("model_predictive", "composite_bo")
+# The day-policy kinds without a `sac` section: the black-box searches, model-predictive control,
+# composite BO, and a trained policy deployed through the screen (its networks are its run's).
+NO_SAC_KINDS: tuple[str, ...] = (*BLACKBOX_KINDS, "model_predictive", "composite_bo", "screened_policy")
+# The kinds that plan, or screen, against the day's tariff, which the observation must show.
+PLANNING_KINDS: tuple[str, ...] = ("model_predictive", "composite_bo", "screened_policy")
 # The kinds whose `algorithm` may be other than SAC (rllib_office.rl.algorithm_registry): the
 # DAgger and Reverse DAgger mixes are SAC's only.
 ALGORITHM_KINDS: tuple[str, ...] = ("online_sac", "pretrain_sac", "offline_online_sac")
@@ -265,6 +268,7 @@ class Experiment(OfficeChoice):
     gp: GPOptions | None = None
     model_predictive: ModelPredictiveOptions | None = None
     composite_bo: CompositeBOOptions | None = None
+    screened_policy: ScreenedPolicyOptions | None = None
     score: ScoreParams
     max_failures: MaxFailures = DEFAULT_MAX_FAILURES  # `train`'s fault policy (a sweep's is the sweep's)
 
@@ -327,7 +331,7 @@ class Experiment(OfficeChoice):
                 f"online.offline_fraction ({self.online.offline_fraction}): kind {self.kind!r} has no pretraining "
                 "whose dataset it could replay; it takes 0 (kinds with init_from take more)"
             )
-        for part in ("blackbox", "model_predictive", "composite_bo"):
+        for part in ("blackbox", *PLANNING_KINDS):
             b = getattr(self, part)
             if b is not None and b.real_days % b.days_per_iteration:
                 raise ValueError(
@@ -400,9 +404,15 @@ class Experiment(OfficeChoice):
 
     def model_predictive_ensemble(self) -> EnsembleConfig:
         """The model-predictive controller's online ensemble: members fit on this office and seed."""
+        return self._online_ensemble(self.model_predictive)
+
+    def screened_policy_ensemble(self) -> EnsembleConfig:
+        """The screened policy's online ensemble (its screen's members): fit on this office and seed."""
+        return self._online_ensemble(self.screened_policy)
+
+    def _online_ensemble(self, m: ModelPredictiveOptions | ScreenedPolicyOptions) -> EnsembleConfig:
         from rllib_office.planning.ensemble import EnsembleConfig
 
-        m = self.model_predictive
         member = self._fit_on(m.model, m.model_overrides)
         fields = {"members": m.members, "first_fit_days": m.first_fit_days, "refit_every_days": m.refit_every_days}
         return EnsembleConfig(member=member, warm_start=m.warm_start, **fields)
@@ -411,6 +421,8 @@ class Experiment(OfficeChoice):
         """The members' config loads, and the fits fall on iteration boundaries."""
         if self.model_predictive is not None:
             self.model_predictive_ensemble()
+        if self.screened_policy is not None:
+            self.screened_policy_ensemble()
         if self.ensemble is None:
             return
         self.ensemble_config()

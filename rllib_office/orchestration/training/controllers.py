@@ -58,6 +58,26 @@ def _composite_bo(run: ResolvedExperiment) -> Controller:
     return composite_bo_controller(exp.composite_bo, exp, exp.seed)
 
 
+def _screened_policy(run: ResolvedExperiment) -> Controller:
+    """A trained policy's deterministic days through the model screen (rllib_office.rl.screened_policy:
+    RLlib's module and torch, no Ray started)."""
+    from rllib_office.errors import ConfigError
+    from rllib_office.orchestration.training.resolve import local_checkpoint, trained_networks
+    from rllib_office.rl.policy import PolicyMismatch
+    from rllib_office.rl.screened_policy import screened_policy_controller
+
+    exp = run.experiment
+    field = f"experiment {exp.name!r}: init_from"
+    networks = trained_networks(exp, field)
+    checkpoint = str(local_checkpoint(run.init_checkpoint))
+    try:
+        return screened_policy_controller(
+            exp.screened_policy, exp.screened_policy_ensemble(), exp, exp.seed, checkpoint, networks
+        )
+    except PolicyMismatch as exc:
+        raise ConfigError(f"{field}: {exc}") from None
+
+
 def _data_days_scores(exp: Experiment, scenario: Scenario, tou_usd_per_day: float) -> dict[str, Any]:
     """DAgger's random planning-model data days are billed outside SAC: what they cost."""
     from rllib_office.orchestration.scoring import data_days_account  # pandas: not for a controller's build
@@ -74,6 +94,8 @@ def _entry(kind: str) -> ControllerKind:
         return ControllerKind(_model_predictive)
     if kind == "composite_bo":
         return ControllerKind(_composite_bo)
+    if kind == "screened_policy":
+        return ControllerKind(_screened_policy)
     if kind in NO_SAC_KINDS:
         raise ValueError(f"experiment kind {kind!r} takes no `sac` and has no controller in the registry")
     return ControllerKind(_sac, _data_days_scores if PLANNING_DATA.get(kind) == "random" else None)

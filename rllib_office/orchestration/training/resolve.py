@@ -129,6 +129,20 @@ def _check_same_networks(exp: Experiment, field: str) -> None:
         )
 
 
+def trained_networks(exp: Experiment, field: str) -> tuple[list[int], str]:
+    """The hidden sizes and activation of the policy the `init_from` run trained (its
+    experiment.json's `sac`, in or above the checkpoint or bundle): what a `screened_policy`
+    builds its module with."""
+    saved = _run_file_above(exp.init_from, EXPERIMENT_FILE)
+    if saved is None:
+        raise ConfigError(f"{field}: no {EXPERIMENT_FILE} in or above {exp.init_from!r}: its networks are unknown")
+    try:
+        sac = json.loads(saved.read_text())["sac"]
+        return [int(h) for h in sac["hidden"]], str(sac["activation"])
+    except (OSError, ValueError, KeyError, TypeError):
+        raise ConfigError(f"{field}: {str(saved)!r} names no SAC networks (sac.hidden, sac.activation)") from None
+
+
 def replay_dataset(exp: Experiment) -> str:
     """The dataset whose transitions fill `online.offline_fraction` of each update's batch: the
     one the `init_from` pretraining learned from (its experiment.json says which), checked
