@@ -23,6 +23,7 @@ from rllib_office.blackbox.options import (
     TPEOptions,
 )
 from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
+from rllib_office.control.schedule import DayRunSchedule
 from rllib_office.errors import ConfigError, validated
 from rllib_office.orchestration.config.faults import DEFAULT_MAX_FAILURES, MaxFailures
 from rllib_office.paths import EXPERIMENT_DIR
@@ -375,6 +376,12 @@ class Experiment(OfficeChoice):
             if section != t.section and present:  # (refused before this by `_sections_of_the_algorithm`)
                 raise ValueError(f"algorithm {self.algorithm!r} takes no `{section}` options")
         check_options(self.algorithm, self.algorithm_options)
+
+    @property
+    def day_run(self) -> OnlineSchedule | DayRunSchedule | None:
+        """The section that counts the run's real days (`real_days`, `checkpoint_every_iterations`):
+        the online schedule or the day-by-day kind's own; None for a pretraining."""
+        return self.online or self.blackbox or self.model_predictive or self.composite_bo or self.screened_policy
 
     def blackbox_run(self) -> BlackBoxRun:
         """What a black-box controller needs of this experiment (rllib_office.blackbox)."""

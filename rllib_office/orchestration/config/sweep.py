@@ -231,7 +231,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
             where = "grid/sample " + ", ".join(f"{k}={v!r}" for k, v in values.items())
             exp = _validate(source, f"{where} of {name!r}", deep_merge(exp_data, nested(values)))
             in_grid = all(values[k] == first[k] for k in sweep.sample)  # one draw stands for each sample
-            days = exp.online or exp.blackbox or exp.model_predictive or exp.composite_bo
+            days = exp.day_run
             if days is not None and in_grid:
                 real_days += days.real_days
     n_ckpt = 1 if sweep.pretrain is None or sweep.pretrain.checkpoints == "final" else sweep.pretrain.checkpoints

@@ -32,7 +32,7 @@ def schedule(run: ResolvedExperiment) -> Schedule:
     from rllib_office.control.tables import REAL_DAYS, SIMULATED_DAYS
 
     exp = run.experiment
-    o = exp.online or exp.blackbox or exp.model_predictive or exp.composite_bo
+    o = exp.day_run
     if o is not None:
         return Schedule(REAL_DAYS, o.real_days, REAL_DAYS, o.real_days, "day", o.checkpoint_every_iterations)
     p, rows = exp.pretrain, run.dataset_rows
