@@ -114,3 +114,28 @@ def test_a_missing_checkpoint_is_one_line_naming_the_field(tmp_path: Path) -> No
     gone = runner.invoke(app, ["advise", str(tmp_path / "b")])
     assert gone.exit_code == 2, gone.output
     assert gone.stderr.count("\n") == 1 and "init_from" in gone.stderr and str(tmp_path / "bundle") in gone.stderr
+
+
+def test_the_advice_loads_the_policy_without_starting_ray(tmp_path: Path) -> None:
+    """`rllib-office advise` in a fresh Python on a screened-policy state: RLlib's module is
+    built in that process, and no Ray is started (no cluster, no workers)."""
+    import json
+    import subprocess
+    import sys
+
+    init_state(tmp_path / "state", _experiment("paper"))
+    code = (
+        "import json, runpy, sys\n"
+        f"sys.argv = ['rllib-office', 'advise', {str(tmp_path / 'state')!r}, '--json']\n"
+        "try:\n"
+        "    runpy.run_module('rllib_office', run_name='__main__')\n"
+        "except SystemExit as exc:\n"
+        "    assert not exc.code, exc.code\n"
+        "import ray\n"
+        "print(json.dumps({'ray_started': ray.is_initialized(), 'rllib': 'ray.rllib' in sys.modules}))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    advice, loaded = (json.loads(line) for line in out.stdout.strip().splitlines()[-2:])
+    assert advice["role"] == "unscreened"
+    assert loaded == {"ray_started": False, "rllib": True}

@@ -11,10 +11,10 @@ when due), exactly as in a protocol run of the same seed. Tomorrow's advice is t
 next day on tomorrow's prices, taken after the state is saved (a decided day cannot be saved:
 the next run decides it again from the same state, to the same points).
 
-The predicted bill: where the policy has an online ensemble (model_predictive), each member's
-bill of the advised points and of TOU's under tomorrow's tariff (the interval is the members'
-range: where the models disagree), and the screen's bound; otherwise the logged days of the same
-points and prices (their mean and range), or none for points never deployed.
+The predicted bill: where the policy has an online ensemble (model_predictive, screened_policy),
+each member's bill of the advised points and of TOU's under tomorrow's tariff (the interval is
+the members' range: where the models disagree), and the screen's bound; otherwise the logged
+days of the same points and prices (their mean and range), or none for points never deployed.
 """
 
 from __future__ import annotations
