@@ -139,3 +139,22 @@ def test_the_advice_loads_the_policy_without_starting_ray(tmp_path: Path) -> Non
     advice, loaded = (json.loads(line) for line in out.stdout.strip().splitlines()[-2:])
     assert advice["role"] == "unscreened"
     assert loaded == {"ray_started": False, "rllib": True}
+
+
+def test_the_advisors_days_are_the_protocols(tmp_path: Path) -> None:
+    """Rehearsed through the advisor (the state saved and loaded every day, the policy's module
+    read again each time), the screened policy's 8 days on the paper's office are the protocol
+    run's, points and bills exactly: the unscreened and TOU days, the fit at day 4, the screen's."""
+    import pandas as pd
+
+    exp = _experiment("paper", real_days=8, days_per_iteration=4)
+    loop = build_controller(resolve(exp))
+    while len(loop.day_log) < 8:
+        loop.train()
+    protocol = loop.day_log.frame()
+    init_state(tmp_path / "state", exp)
+    rehearse(tmp_path / "state", 8, tmp_path / "log.csv", progress=False)
+    advisor = Advisor(tmp_path / "state").loop.day_log.frame()
+    assert (np.stack(advisor["points"]) == np.stack(protocol["points"])).all()
+    pd.testing.assert_frame_equal(advisor.drop(columns="points"), protocol.drop(columns="points"), check_exact=True)
+    assert Advisor(tmp_path / "state").loop.policy.online.fits == 2
