@@ -210,6 +210,7 @@ def test_the_paper_against_this_run_counts_the_seeds_that_agree():
     text = paper_against_run_markdown(online, {"Online SAC": paper["online_sac"]}, {"Online SAC": 10_000})
     assert "It holds in 1 of 3 seeds; 1 beat TOU sooner and 1 later or never than the paper's 8,000 days" in text
 
+
 def test_the_paper_offices_baselines_are_searched_once_a_process_and_handed_out_as_copies(monkeypatch):
     """A report calls all_baselines per office, a test process for every kept sweep: the
     exhaustive oracle (about 5 s of CPU) runs once per content; a caller's edit stays its own."""

@@ -17,7 +17,6 @@ ENV_ID = "rllib_office/OfficeLearn-v0"
 PREV_DEMAND_MAX = float(HOURS)
 
 
-
 def day_info(out: Any, points: np.ndarray, demand: np.ndarray, day: int, profile: Any) -> dict[str, Any]:
     """The `info` of one day's `step`, from its outcome (a one-day `Office.outcome`): the same
     keys whether the simulator made the day or a meter log did (control.metered_office)."""
@@ -31,6 +30,7 @@ def day_info(out: Any, points: np.ndarray, demand: np.ndarray, day: int, profile
         "day": day,
         "profile": profile,
     }
+
 
 class OfficeEnv(gym.Env):
     """A price controller sets tomorrow's 10 hourly points for an office playing a Social Game.
