@@ -7,6 +7,11 @@ import os
 import pytest
 
 os.environ.setdefault("RAY_DEDUP_LOGS", "0")
+# One torch (OpenMP) thread per process. Ray sets this in its workers; pytest's own process and the
+# training commands the tests start would otherwise take one thread per core and, beside Ray's
+# processes on 2 cores, spin against them (an in-process TQC update: 0.2 s with 2 threads on a
+# loaded machine, 0.04 s with 1). Set before torch is imported, so its thread pool is made so.
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
 @pytest.fixture(scope="session")

@@ -21,6 +21,7 @@ from rllib_office.sim import baselines as bl
 from rllib_office.sim.baseline_cache import content_hash
 from rllib_office.sim.env import ENV_ID, OfficeEnv
 from rllib_office.sim.office import Office
+from rllib_office.sim.oracle import OracleSettings
 from rllib_office.sim.scenario import load_scenario
 
 OFFICES = ["officelearn-2021-noisy", "mixed-office", "officelearn-2021-rtp"]
@@ -183,7 +184,7 @@ def test_rtp_best_fixed_vector_is_searched(rtp_baselines):
 def test_rtp_baselines_are_cached_by_content(cache, rtp_baselines, monkeypatch):
     s = load_scenario("officelearn-2021-rtp")
     files = list((cache / "baselines").glob("*.json"))
-    assert any(f.stem == content_hash(s, bl.OracleSettings()) for f in files)
+    assert any(f.stem == content_hash(s, OracleSettings()) for f in files)
 
     def no_search(*args, **kwargs):
         raise AssertionError("computed again instead of read from the cache")
@@ -192,7 +193,7 @@ def test_rtp_baselines_are_cached_by_content(cache, rtp_baselines, monkeypatch):
     again = bl.all_baselines(s)
     assert {k: v.as_dict() for k, v in again.items()} == {k: v.as_dict() for k, v in rtp_baselines.items()}
     other = load_scenario(s, tariffs={"catalogue_seed": 1})
-    assert content_hash(other, bl.OracleSettings()) != content_hash(s, bl.OracleSettings())
+    assert content_hash(other, OracleSettings()) != content_hash(s, OracleSettings())
     with pytest.raises(AssertionError, match="computed again"):
         bl.all_baselines(other)
 
@@ -237,7 +238,7 @@ def test_mixed_workers_use_their_own_multiplier():
 
 def test_mixed_oracle_is_a_cma_search_below_tou():
     office = Office(load_scenario("mixed-office"))
-    settings = bl.OracleSettings(cma_restarts=3, cma_generations=60)
+    settings = OracleSettings(cma_restarts=3, cma_generations=60)
     r = bl.oracle(office, settings)
     tou = bl.tou(office).usd_per_day
     assert r.search["method"].startswith("CMA-ES")

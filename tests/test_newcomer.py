@@ -108,7 +108,7 @@ def test_an_unknown_dataset_name_without_out_lists_the_names(monkeypatch):
     typo = CliRunner().invoke(app, ["dataset", "generate", "smok"])
     assert typo.exit_code == 2 and "did you mean 'smoke'?" in typo.stderr, typo.stderr
     unknown = CliRunner().invoke(app, ["dataset", "generate", "nothing-like-it"])
-    assert unknown.exit_code == 2 and "available: paper, quickstart" in unknown.stderr, unknown.stderr
+    assert unknown.exit_code == 2 and "available: paper, rtp, rtp_smoke, smoke" in unknown.stderr, unknown.stderr
     assert "--out: needed" not in unknown.stderr
 
 
