@@ -90,9 +90,19 @@ class ModelPredictivePolicy:
     """The day policy of the module doc."""
 
     def __init__(
-        self, options: ModelPredictiveOptions, ensemble: EnsembleConfig, scenario: Scenario, seed: int
+        self,
+        options: ModelPredictiveOptions,
+        ensemble: EnsembleConfig,
+        scenario: Scenario,
+        seed: int,
+        prior: np.ndarray | None = None,
     ) -> None:
         self.options = options
+        # The prior's action of each catalogue row (profiles, 10), computed offline from a pretrained
+        # bundle (rl.prior.prior_actions); None: TOU's action is the prior.
+        self.prior = None if prior is None else np.asarray(prior, np.float64)
+        if self.prior is not None and self.prior.shape != scenario.tariff_catalogue.shape:
+            raise ValueError(f"prior: one action per tariff {scenario.tariff_catalogue.shape} (got {self.prior.shape})")
         self.scenario = scenario
         self.seed = seed
         self.online = OnlineEnsemble(ensemble)
@@ -101,6 +111,9 @@ class ModelPredictivePolicy:
         self.rng = np.random.default_rng([seed, _EXPLORE_STREAM])
         self.last_action: dict[bytes, np.ndarray] = {}  # tariff -> the last action deployed on a day of it
         self.deployed: list[np.ndarray] = []  # every action deployed (best_seen starts from one of them)
+        self.best_billed: dict[bytes, tuple[float, np.ndarray]] = {}  # tariff -> least bill, its action
+        self.stale: dict[bytes, int] = {}  # tariff -> its days since its bill last beat the anchor's
+        self._open_tariff: np.ndarray | None = None
         self.days = 0
         self.screened_out = 0
         self.planned = 0
@@ -110,6 +123,20 @@ class ModelPredictivePolicy:
     # -- the pieces ----------------------------------------------------------------------------
     def tou_action(self, tariff: np.ndarray) -> np.ndarray:
         return np.asarray(tou_action(self.scenario, tariff), np.float64)
+
+    def prior_action(self, tariff: np.ndarray) -> np.ndarray:
+        """The prior's action of the day's tariff (its catalogue row's), TOU's without a prior or
+        for a tariff the catalogue does not hold."""
+        if self.prior is None:
+            return self.tou_action(tariff)
+        same = np.flatnonzero((self.scenario.tariff_catalogue == tariff).all(axis=1))
+        return self.prior[same[0]].copy() if len(same) else self.tou_action(tariff)
+
+    def anchor(self, tariff: np.ndarray) -> np.ndarray:
+        """The deployed day of this tariff with the least bill (what the office billed, not a
+        prediction), else the prior's action: a known-good plan to start from and fall back on."""
+        best = self.best_billed.get(tariff.tobytes())
+        return best[1].copy() if best is not None else self.prior_action(tariff)
 
     def _members(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """The members' layers stacked (weights (K, out, in), biases (K, out), float64), made once
@@ -150,7 +177,15 @@ class ModelPredictivePolicy:
         return cost.cost_usd.reshape(k, n)
 
     def bound(self, action: np.ndarray, tariff: np.ndarray) -> float:
-        """The screen's pessimistic bound of the action's saving against TOU's points of this tariff."""
+        """The screen's pessimistic bound of the action's saving against TOU's points of this tariff
+        (with `screen_anchor`, the larger of that and the bound against the anchor's points: the
+        plan must pass both)."""
+        refs = [self.tou_action(tariff)] + ([self.anchor(tariff)] if self.options.screen_anchor else [])
+        bills = self.member_bills(np.stack([action, *refs]), tariff)
+        return max(float(self.screen.bounds(bills[:, :1], bills[:, j])[0]) for j in range(1, len(refs) + 1))
+
+    def tou_bound(self, action: np.ndarray, tariff: np.ndarray) -> float:
+        """The screen's bound against TOU's points alone (the fallback's test)."""
         bills = self.member_bills(np.stack([action, self.tou_action(tariff)]), tariff)
         return float(self.screen.bounds(bills[:, :1], bills[:, 1])[0])
 
@@ -174,9 +209,10 @@ class ModelPredictivePolicy:
         f = self._objective(rule, member, tariff)
         x0 = np.clip(start, -_INSIDE, _INSIDE)
         bounds = BOUNDS
-        if o.trust_radius is not None:  # the plan stays within trust_radius of its start, hour by hour
-            bounds = np.stack([np.maximum(-1.0, x0 - o.trust_radius), np.minimum(1.0, x0 + o.trust_radius)], axis=1)
-        sigma = o.cma_sigma0 if o.trust_radius is None else min(o.cma_sigma0, o.trust_radius)
+        radius = self.radius(tariff)
+        if radius is not None:  # the plan stays within the trust radius of its start, hour by hour
+            bounds = np.stack([np.maximum(-1.0, x0 - radius), np.minimum(1.0, x0 + radius)], axis=1)
+        sigma = o.cma_sigma0 if radius is None else min(o.cma_sigma0, radius)
         # A candidate outside the box is clipped to it (n_max_resampling=0: no rejection sampling).
         cma = cmaes.CMA(
             mean=x0, sigma=sigma, bounds=bounds, seed=seed, population_size=o.cma_popsize, n_max_resampling=0
@@ -196,6 +232,16 @@ class ModelPredictivePolicy:
             torch.set_num_threads(threads)
         return best_x
 
+    def radius(self, tariff: np.ndarray) -> float | None:
+        """The trust radius of a plan for this tariff: `trust_radius` times `trust_growth` for
+        every `trust_patience_days` days of the tariff since a bill last beat the anchor's, at
+        most 2 (the whole box); None: the whole box."""
+        o = self.options
+        if o.trust_radius is None:
+            return None
+        grown = o.trust_radius * o.trust_growth ** (self.stale.get(tariff.tobytes(), 0) // o.trust_patience_days)
+        return min(2.0, grown)
+
     def _start(self, tariff: np.ndarray) -> np.ndarray:
         """CMA-ES's mean (`plan_from`): TOU's action; the last action deployed on a day of this
         tariff (TOU's on the first); or the best of the policy's own deployed days, by the members'
@@ -205,6 +251,8 @@ class ModelPredictivePolicy:
             last = self.last_action.get(tariff.tobytes())
             if last is not None:
                 return last
+        if rule == "best_billed":
+            return self.anchor(tariff)
         if rule == "best_seen" and len(self.deployed):
             actions = np.asarray(self.deployed)
             return actions[int(np.argmin(self.member_bills(actions, tariff).mean(axis=0)))]
@@ -218,7 +266,11 @@ class ModelPredictivePolicy:
         tou = self.tou_action(tariff)
         if self.online.ensemble is None:
             noise = self.rng.normal(0.0, self.options.first_days_sigma, HOURS)
-            return self._deploy(tariff, Deploy(np.clip(tou + noise, -1.0, 1.0), "explore"))
+            if self.prior is None:
+                return self._deploy(tariff, Deploy(np.clip(tou + noise, -1.0, 1.0), "explore"))
+            if tariff.tobytes() not in self.best_billed:  # a tariff's first day: the prior's action as it is
+                return self._deploy(tariff, Deploy(self.prior_action(tariff), "prior"))
+            return self._deploy(tariff, Deploy(np.clip(self.anchor(tariff) + noise, -1.0, 1.0), "explore"))
         member = int(self.rng.integers(self.options.members)) if self.options.exploration == "thompson" else None
         seed = int(self.rng.integers(2**31))
         t0 = time.perf_counter()
@@ -235,10 +287,21 @@ class ModelPredictivePolicy:
         self.planned += 1
         if role == DEPLOYED_TOU:
             self.screened_out += 1
-            return self._deploy(tariff, Deploy(tou, "tou", member))
+            fallback, why = self.fallback(tariff)
+            return self._deploy(tariff, Deploy(fallback, why, member))
         return self._deploy(tariff, Deploy(a, "plan" if role == DEPLOYED_CANDIDATE else "mean_plan", member))
 
+    def fallback(self, tariff: np.ndarray) -> tuple[np.ndarray, str]:
+        """What a day deploys when no plan passes, and its role: with a prior, the anchor if the
+        screen says it beats TOU's points (`tou_bound` <= 0); else TOU's action."""
+        if self.prior is not None:
+            anchor = self.anchor(tariff)
+            if self.tou_bound(anchor, tariff) <= 0:
+                return anchor, "anchor"
+        return self.tou_action(tariff), "tou"
+
     def _deploy(self, tariff: np.ndarray, d: Deploy) -> Deploy:
+        self._open_tariff = tariff
         self.last_action[tariff.tobytes()] = d.action
         self.deployed.append(d.action)
         self._open = d
@@ -248,7 +311,14 @@ class ModelPredictivePolicy:
         """The open day's outcome: its points and demand (and tariff profile) join the ensemble's days."""
         if self._open is None:
             raise RuntimeError("no day is open")
-        self._open = None
+        self._open, action = None, self._open.action
+        key = self._open_tariff.tobytes()
+        cost = float(outcome["cost_usd"])
+        if key not in self.best_billed or cost < self.best_billed[key][0]:
+            self.best_billed[key] = (cost, np.asarray(action, np.float64).copy())
+            self.stale[key] = 0
+        else:
+            self.stale[key] = self.stale.get(key, 0) + 1
         self.days += 1
         points = np.asarray(outcome["points"], np.float64)[None, :]
         demand = np.asarray(outcome["demand_wh"], np.float64)[None, :]
@@ -259,10 +329,10 @@ class ModelPredictivePolicy:
         tariff = price_part(self.scenario, obs)
         tou = self.tou_action(tariff)
         if self.online.ensemble is None:
-            return tou
+            return self.anchor(tariff) if self.prior is not None else tou
         seed = int(np.random.default_rng([self.seed, _BEST_STREAM, self.days]).integers(2**31))
         a = self.plan(tariff, "mean", None, seed, self._start(tariff))
-        return a if self.bound(a, tariff) <= 0 else tou
+        return a if self.bound(a, tariff) <= 0 else self.fallback(tariff)[0]
 
     def metrics(self) -> dict[str, float]:
         err = self.online.tracked_error
@@ -294,12 +364,17 @@ class ModelPredictivePolicy:
 
 
 def model_predictive_controller(
-    options: ModelPredictiveOptions, ensemble: EnsembleConfig, office: OfficeChoice, seed: int
+    options: ModelPredictiveOptions,
+    ensemble: EnsembleConfig,
+    office: OfficeChoice,
+    seed: int,
+    prior: np.ndarray | None = None,
 ) -> DayLoop:
-    """The suite's day loop running the policy on the office (its tables, evaluations, checkpoints)."""
+    """The suite's day loop running the policy on the office (its tables, evaluations, checkpoints);
+    `prior`: the prior's action table (rl.prior.prior_actions of `options.prior`), None for TOU's."""
     o = options
     schedule = DayLoopSchedule(
         days_per_iteration=o.days_per_iteration, eval_every_days=o.eval_every_days, eval_days=o.eval_days
     )
-    policy = ModelPredictivePolicy(options, ensemble, office.office, seed)
+    policy = ModelPredictivePolicy(options, ensemble, office.office, seed, prior)
     return DayLoop(policy, {"scenario": office.scenario, **office.scenario_overrides}, seed, schedule)

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from rllib_office.control.schedule import DayRunSchedule
 
@@ -43,7 +43,44 @@ class ModelPredictiveOptions(DayRunSchedule):
         gt=0, le=2, allow_inf_nan=False,
         description="a plan moves at most this far from CMA-ES's mean in each hour (action units); null: the whole box",
     )  # fmt: skip
-    plan_from: Literal["yesterday", "best_seen", "tou"] = Field(
+    plan_from: Literal["yesterday", "best_seen", "best_billed", "tou"] = Field(
         description="CMA-ES's mean: the last action deployed on a day of the same tariff (TOU's on its first), "
-        "the best of the run's deployed days by the members' mean bill under the day's tariff, or TOU's action"
+        "the best of the run's deployed days by the members' mean bill under the day's tariff, the anchor "
+        "(the deployed day of the same tariff with the least bill, else the prior's action, else TOU's), "
+        "or TOU's action"
     )
+    trust_growth: float = Field(
+        ge=1, le=10, allow_inf_nan=False,
+        description="the trust radius times this for every trust_patience_days days of a tariff whose bill did "
+        "not beat the anchor's (capped at the whole box); back to trust_radius when one does; 1: fixed",
+    )  # fmt: skip
+    trust_patience_days: int = Field(
+        ge=1, description="days of a tariff without a cheaper bill before the trust radius grows"
+    )
+    prior: str | None = Field(
+        description="a pretrained SAC bundle (a shipped name in rllib_office/pretrained/, or a bundle folder): its "
+        "deterministic action of each tariff is the first day's plan, the first days' centre and the fallback "
+        "in place of TOU's points; null: TOU's action",
+    )
+    screen_anchor: bool = Field(
+        description="also screen a plan against the anchor's points (the least-billed deployed day of the tariff): "
+        "deployed only if the members' bound of its bill minus the anchor's is <= 0 too",
+    )
+
+    @field_validator("prior")
+    @classmethod
+    def _a_bundle(cls, value: str | None) -> str | None:
+        """A shipped bundle's name becomes its folder; a folder must hold a bundle (bundle.json)."""
+        from pathlib import Path
+
+        from rllib_office.pretrained import shipped_names, shipped_pretraining
+        from rllib_office.pretrained.bundle import is_bundle
+
+        if value is None:
+            return None
+        shipped = shipped_pretraining(value)
+        if shipped is not None:
+            return str(shipped)
+        if not is_bundle(Path(value).expanduser()):
+            raise ValueError(f"not a pretrained bundle (shipped: {', '.join(shipped_names())}; or a bundle folder)")
+        return str(Path(value).expanduser().resolve())

@@ -33,5 +33,9 @@ model_predictive:
   cma_sigma0: 0.3               # CMA-ES's initial step (action units; the box is [-1, 1])
   plan_from: yesterday          # CMA-ES's mean: the last deployed plan for the same tariff (else TOU's action)
   trust_radius: 0.2             # a plan moves at most 0.2 (action units) from that mean in each hour; null: the whole box
+  trust_growth: 1.0             # the radius times this per trust_patience_days days without a cheaper bill (1: fixed)
+  trust_patience_days: 20
+  prior: null                   # a pretrained SAC bundle whose action per tariff is the prior (null: TOU's action)
+  screen_anchor: false          # true: a plan must also pass the screen against the least-billed day's points
 score:
   window_days: 100              # trailing window of the data cost and of the final cost (as SAC's)

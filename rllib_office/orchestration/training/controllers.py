@@ -48,7 +48,12 @@ def _model_predictive(run: ResolvedExperiment) -> Controller:
     from rllib_office.planning.model_predictive import model_predictive_controller
 
     exp = run.experiment
-    return model_predictive_controller(exp.model_predictive, exp.model_predictive_ensemble(), exp, exp.seed)
+    prior = None
+    if exp.model_predictive.prior is not None:  # the pretrained policy's action per tariff (RLlib, in rl/)
+        from rllib_office.rl.prior import prior_actions
+
+        prior = prior_actions(exp.model_predictive.prior, exp.office)
+    return model_predictive_controller(exp.model_predictive, exp.model_predictive_ensemble(), exp, exp.seed, prior)
 
 
 def _composite_bo(run: ResolvedExperiment) -> Controller:
