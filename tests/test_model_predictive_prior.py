@@ -95,15 +95,16 @@ def test_with_a_prior_day_one_is_its_action_and_a_screened_out_day_the_anchor():
     screen (its bound made infinite), each day after the first fit deploys the least-billed day's
     points where the screen says they beat TOU's, else TOU's; and with the screen as it is, every
     deployed day after the first fit passes it against TOU's points of the day."""
-    exp, c = _controller({"model_predictive": {"real_days": 40}})
+    kappa = 1.0  # the anchor passes on some days and fails on others (20 / 10 here)
+    exp, c = _controller({"model_predictive": {"real_days": 40, "kappa": kappa}})
     c.policy.bound = lambda action, tariff: math.inf  # no plan passes
-    c.policy = roles = _Roles(c.policy, c.env, exp.model_predictive.kappa)
+    c.policy = roles = _Roles(c.policy, c.env, kappa)
     for _ in range(8):
         c.train()
     seen = [r for r, _, _ in roles.days]
     fit = exp.model_predictive.first_fit_days
     assert seen[0] == "prior" and set(seen[1:fit]) == {"explore"}
-    assert set(seen[fit:]) <= {"anchor", "tou"} and seen.count("anchor") > 0, seen
+    assert set(seen[fit:]) == {"anchor", "tou"}, seen
     exp, c = _controller({"model_predictive": {"real_days": 40}})
     c.policy = roles = _Roles(c.policy, c.env, exp.model_predictive.kappa)
     for _ in range(8):
