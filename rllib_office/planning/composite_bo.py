@@ -58,6 +58,7 @@ from rllib_office.control.controller import Deploy
 from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
 from rllib_office.planning.bo_options import CompositeBOOptions
 from rllib_office.planning.model_predictive import price_part
+from rllib_office.planning.plan_time import PLAN_MS, PLAN_MS_MEAN, plan_time_metrics  # noqa: F401 (result keys)
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_DETERMINISTIC, DEPLOYED_TOU, ScreenRule
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.office import Office
@@ -68,7 +69,7 @@ _EXPLORE_STREAM, _PLAN_STREAM, _BEST_STREAM, _FIT_STREAM = 21, 22, 23, 24
 _DTYPE = torch.float64
 
 # Result keys (DayLoop adds them to each iteration's result).
-GP_FITS, GP_DAYS, PLAN_MS, PLAN_MS_MEAN = "gp_fits", "gp_days", "plan_ms", "plan_ms_mean"
+GP_FITS, GP_DAYS = "gp_fits", "gp_days"  # beside plan_time's PLAN_MS, PLAN_MS_MEAN
 PLAN_CPU_MS_MEAN = "plan_cpu_ms_mean"  # the process's CPU time per plan: the one-core figure on a shared machine
 SCREENED_OUT, PLANNED = "screened_out_days", "planned_days"
 
@@ -293,8 +294,7 @@ class CompositeBOPolicy:
         return {
             GP_FITS: float(self.fits),
             GP_DAYS: float(min(len(self.x), self.options.max_train_days)),
-            PLAN_MS: float(self.plan_ms[-1]) if self.plan_ms else math.nan,
-            PLAN_MS_MEAN: float(np.mean(self.plan_ms)) if self.plan_ms else math.nan,
+            **plan_time_metrics(self.plan_ms),
             PLAN_CPU_MS_MEAN: float(np.mean(self.plan_cpu_ms)) if self.plan_cpu_ms else math.nan,
             SCREENED_OUT: float(self.screened_out),
             PLANNED: float(self.planned),

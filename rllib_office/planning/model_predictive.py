@@ -43,6 +43,7 @@ from rllib_office.control.controller import Deploy
 from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
+from rllib_office.planning.plan_time import PLAN_MS, PLAN_MS_MEAN, plan_time_metrics  # noqa: F401 (result keys)
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_DETERMINISTIC, DEPLOYED_TOU, ScreenRule
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.office import Office
@@ -60,12 +61,7 @@ BOUNDS = np.array([[-1.0, 1.0]] * HOURS)
 _INSIDE = 1.0 - 1e-9  # CMA's mean strictly inside the box
 
 # Result keys (DayLoop adds them to each iteration's result).
-FITS, TRACKED_ERROR, PLAN_MS, PLAN_MS_MEAN = (
-    "ensemble_fits",
-    "ensemble_tracked_usd_per_day_mae",
-    "plan_ms",
-    "plan_ms_mean",
-)
+FITS, TRACKED_ERROR = "ensemble_fits", "ensemble_tracked_usd_per_day_mae"  # beside plan_time's PLAN_MS(_MEAN)
 SCREENED_OUT, PLANNED = "screened_out_days", "planned_days"
 
 
@@ -339,8 +335,7 @@ class ModelPredictivePolicy:
         return {
             FITS: float(self.online.fits),
             TRACKED_ERROR: math.nan if err is None else float(err),
-            PLAN_MS: float(self.plan_ms[-1]) if self.plan_ms else math.nan,
-            PLAN_MS_MEAN: float(np.mean(self.plan_ms)) if self.plan_ms else math.nan,
+            **plan_time_metrics(self.plan_ms),
             SCREENED_OUT: float(self.screened_out),
             PLANNED: float(self.planned),
         }
