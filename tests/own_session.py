@@ -110,3 +110,53 @@ def assert_the_uninterrupted_days(resumed: Path, whole: Path) -> None:
     assert all(same), f"the resumed run deployed other points from day {same.index(False)} on"
     bills = [a == b for a, b in zip(days["cost_usd"], want["cost_usd"], strict=True)]
     assert all(bills), f"the resumed run was billed otherwise from day {bills.index(False)} on"
+
+
+class _Guarded:
+    """A day policy whose every method call runs with the simulator guard up (`guard_simulator`)."""
+
+    def __init__(self, policy, inside: dict[str, bool]) -> None:
+        self.policy, self._inside = policy, inside
+
+    def __getattr__(self, name):
+        attr = getattr(self.policy, name)
+        if not callable(attr):
+            return attr
+
+        def inner(*args, **kwargs):
+            self._inside["policy"] = True
+            try:
+                return attr(*args, **kwargs)
+            finally:
+                self._inside["policy"] = False
+
+        return inner
+
+
+def guard_simulator(monkeypatch, policy) -> tuple[_Guarded, dict[str, int]]:
+    """`policy` wrapped so that, while any of its methods runs (next_day, observe, best_action,
+    metrics), a call of the workers' response, of the oracle or of a baseline search raises; the
+    office's own days still call them, counted in the returned dict's `office`."""
+    from rllib_office.sim import baselines, oracle
+    from rllib_office.sim.office import Office
+
+    calls = {"office": 0}
+    inside = {"policy": False}
+
+    def guard(name, original):
+        def guarded(*args, **kwargs):
+            if inside["policy"]:
+                raise AssertionError(f"the policy called {name}")
+            calls["office"] += 1
+            return original(*args, **kwargs)
+
+        return guarded
+
+    for owner, names in (
+        (Office, ("mean_demand", "realized_mean", "evaluate", "cost_per_day", "baseline_mean", "baseline_day")),
+        (baselines, ("oracle", "all_baselines", "tou", "flat")),
+        (oracle, ("search_for", "exhaustive_many")),
+    ):
+        for name in names:
+            monkeypatch.setattr(owner, name, guard(name, getattr(owner, name)))
+    return _Guarded(policy, inside), calls

@@ -30,7 +30,6 @@ from rllib_office.planning import composite_bo as cbo
 from rllib_office.planning import model_predictive as mp
 from rllib_office.planning.composite_bo import CompositeBOPolicy, composite_bo_controller
 from rllib_office.planning.screen import ScreenRule
-from rllib_office.sim import baselines, oracle
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.office import Office
 from rllib_office.sim.scenario import HOURS, load_scenario
@@ -172,46 +171,8 @@ def test_a_plan_failing_the_screen_is_never_deployed(scenario):
 def test_the_policy_never_calls_the_simulators_response(monkeypatch):
     """While the policy runs (next_day, observe, best_action, metrics), any call of the workers'
     response, of the oracle or of a baseline search raises; the office's own days still call it."""
-    calls = {"office": 0}
-    inside = {"policy": False}
-
-    def guard(name, original):
-        def guarded(*args, **kwargs):
-            if inside["policy"]:
-                raise AssertionError(f"the policy called {name}")
-            calls["office"] += 1
-            return original(*args, **kwargs)
-
-        return guarded
-
-    for cls, names in (
-        (Office, ("mean_demand", "realized_mean", "evaluate", "cost_per_day", "baseline_mean", "baseline_day")),
-        (baselines, ("oracle", "all_baselines", "tou", "flat")),
-        (oracle, ("search_for", "exhaustive_many")),
-    ):
-        for name in names:
-            monkeypatch.setattr(cls, name, guard(name, getattr(cls, name)))
-
-    class Guarded:
-        def __init__(self, policy):
-            self.policy = policy
-
-        def __getattr__(self, name):
-            attr = getattr(self.policy, name)
-            if not callable(attr):
-                return attr
-
-            def inner(*args, **kwargs):
-                inside["policy"] = True
-                try:
-                    return attr(*args, **kwargs)
-                finally:
-                    inside["policy"] = False
-
-            return inner
-
     _, c = _controller({"composite_bo": {"real_days": 20}})
-    c.policy = Guarded(c.policy)
+    c.policy, calls = own_session.guard_simulator(monkeypatch, c.policy)
     for _ in range(4):
         c.train()
     assert calls["office"] >= 20  # the guard is on the path the office's days take

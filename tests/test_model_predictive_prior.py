@@ -11,6 +11,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import own_session
 import pytest
 
 from rllib_office.errors import ConfigError
@@ -164,3 +165,16 @@ def test_the_registry_hands_the_policy_the_prior():
         assert mp.PLANNED in controller.train()
     finally:
         controller.stop()
+
+
+def test_the_prior_policy_never_calls_the_simulators_response(monkeypatch):
+    """The prior's table is made before the run (rl.prior, offline); while the policy runs, with
+    its anchor and fallback, any call of the workers' response, the oracle or a baseline search
+    raises (own_session.guard_simulator)."""
+    _, c = _controller({"model_predictive": {"real_days": 40, "kappa": 1.0}})
+    c.policy, calls = own_session.guard_simulator(monkeypatch, c.policy)
+    for _ in range(8):
+        c.train()
+    assert calls["office"] >= 40  # the guard is on the path the office's days take
+    inner = c.policy.policy
+    assert inner.online.fits >= 3 and inner.planned > 0 and inner.screened_out > 0 and len(c.eval_log) > 0
