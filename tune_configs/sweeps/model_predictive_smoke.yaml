@@ -5,6 +5,7 @@ name: model_predictive_smoke
 description: model_predictive beside GP on smoke budgets, one seed.
 experiments:
   - {config: model_predictive_smoke, label: model-predictive}
+  - {config: model_predictive_prior_smoke, label: model-predictive (pretrained prior)}
   - {config: gp_smoke, label: GP}
 grid:
   seed: [0]
