@@ -178,3 +178,25 @@ def test_the_prior_policy_never_calls_the_simulators_response(monkeypatch):
     assert calls["office"] >= 40  # the guard is on the path the office's days take
     inner = c.policy.policy
     assert inner.online.fits >= 3 and inner.planned > 0 and inner.screened_out > 0 and len(c.eval_log) > 0
+
+
+def test_a_restored_prior_policy_continues_bit_for_bit(tmp_path):
+    """Checkpoint mid-run (the anchor's days, the radius' counts, the prior's table with them),
+    restore into a new controller: the same days follow as in the uninterrupted run."""
+    over = {"model_predictive": {"real_days": 40, "trust_growth": 2.0, "trust_patience_days": 3}}
+    _, whole = _controller(over)
+    for _ in range(8):
+        whole.train()
+    _, first = _controller(over)
+    for _ in range(3):
+        first.train()
+    first.save_checkpoint(str(tmp_path))
+    _, second = _controller(over)
+    second.load_checkpoint(str(tmp_path))
+    for _ in range(5):
+        second.train()
+    a, b = second.day_log.frame(), whole.day_log.frame()
+    assert a["cost_usd"].tolist() == b["cost_usd"].tolist()
+    assert all(np.array_equal(x, y) for x, y in zip(a["points"], b["points"], strict=True))
+    assert second.policy.stale == whole.policy.stale
+    assert [c for c, _ in second.policy.best_billed.values()] == [c for c, _ in whole.policy.best_billed.values()]
