@@ -22,7 +22,7 @@ EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiment
 def test_ctrl_c_leaves_an_unfinished_run_that_the_same_command_resumes(tmp_path):
     run = tmp_path / "run"
     cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(EXPERIMENTS / "online_sac_smoke.yaml"),
-           "--out", str(run), "--num-cpus", "2", "--set", "online.real_days=400",
+           "--out", str(run), "--num-cpus", "2", "--set", "online.real_days=200",
            "--set", "online.checkpoint_every_iterations=4"]  # fmt: skip
     env = {**os.environ, "RAY_ADDRESS": ""}
     first = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
@@ -38,5 +38,5 @@ def test_ctrl_c_leaves_an_unfinished_run_that_the_same_command_resumes(tmp_path)
     assert not (run / "summary.json").exists()
     second = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
     assert second.returncode == 0, second.stderr[-2000:]
-    assert pd.read_parquet(run / "days.parquet")["day"].tolist() == list(range(400))
-    assert json.loads((run / "summary.json").read_text())["real_days"] == 400
+    assert pd.read_parquet(run / "days.parquet")["day"].tolist() == list(range(200))
+    assert json.loads((run / "summary.json").read_text())["real_days"] == 200

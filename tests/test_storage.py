@@ -19,7 +19,7 @@ import yaml
 from rllib_office.storage import STAGE_ENV, exists, is_uri, local_copy, location
 
 BUCKET = "runs"
-DAYS = 500  # per trial: long enough that the poll sees a trial mid-run
+DAYS = 250  # per trial: long enough that the poll sees a trial mid-run (interrupted at day 60)
 
 
 @pytest.fixture

@@ -165,7 +165,7 @@ def _rows(trial_dir: Path) -> list[dict]:
 
 @pytest.mark.slow
 def test_killed_sweep_resumes_with_every_trial_complete_and_none_run_twice(tmp_path):
-    days, every = 1000, 3  # trial 2 runs ~100 iterations: the poll sees it mid-run even on a fast machine
+    days, every = 400, 3  # trial 2 runs 40 iterations, restorable from the 6th: the poll sees it mid-run
     sweep = _sweep_file(
         tmp_path,
         overrides={

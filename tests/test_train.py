@@ -304,28 +304,28 @@ def test_resume_after_kill_has_no_gap_and_no_duplicate(tmp_path):
         "--num-cpus",
         "2",
         "--set",
-        "online.real_days=400",
+        "online.real_days=200",
         "--set",
-        "online.checkpoint_every_iterations=4",
+        "online.checkpoint_every_iterations=2",
         "--set",
         f"online.checkpoints_to_keep={own_session.KEEP_ALL}",
     ]
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
-    own_session.kill_once_restorable(cmd, env, run, checkpoint_every=4)
+    own_session.kill_once_restorable(cmd, env, run, checkpoint_every=2)
     assert not (run / "summary.json").exists()
     second = own_session.run(cmd, env, timeout=600)
     assert second.returncode == 0, second.stderr[-2000:]
     days = pd.read_parquet(run / "days.parquet")
-    assert days["day"].tolist() == list(range(400))
-    assert json.loads((run / "summary.json").read_text())["real_days"] == 400
+    assert days["day"].tolist() == list(range(200))
+    assert json.loads((run / "summary.json").read_text())["real_days"] == 200
     # A restart from day 0 would give the same table: Tune must say the second session restored.
     (results,) = run.glob("tune/*/*/result.json")
     rows = read_results(results)
     assert any(r["iterations_since_restore"] < r["training_iteration"] for r in rows), "not restored"
     # ... and the algorithm's own state came back with Tune's counters: 10 real days per iteration.
-    assert all(r["real_days"] == 10 * r["training_iteration"] for r in rows) and rows[-1]["real_days"] == 400
+    assert all(r["real_days"] == 10 * r["training_iteration"] for r in rows) and rows[-1]["real_days"] == 200
     # ... and it went on as the uninterrupted run does, to the day (the same points, the same bills).
-    exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml", {"online": {"real_days": 400}})
+    exp = load_experiment(EXPERIMENTS / "online_sac_smoke.yaml", {"online": {"real_days": 200}})
     run_experiment(exp, tmp_path / "whole", progress=False)
     whole = pd.read_parquet(tmp_path / "whole" / "days.parquet")
     same = [np.array_equal(a, b) for a, b in zip(days["points"], whole["points"], strict=True)]

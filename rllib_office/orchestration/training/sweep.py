@@ -77,7 +77,14 @@ def make_missing_datasets(resolved: ResolvedSweep, progress: bool = True) -> lis
         path, name = dataset_location(exp.pretrain.dataset), dataset_name(exp.pretrain.dataset)
         if name is not None and not has_dataset(path) and path not in made:
             print(f"dataset {name!r} is missing: making it in {path} (`rllib-office dataset generate {name}`)")
-            generate_dataset(name, path, progress=progress)
+            try:
+                generate_dataset(name, path, progress=progress)
+            except ConfigError:
+                if not has_dataset(path):
+                    raise
+                # Another run on this machine made the same named dataset meanwhile (generation is
+                # seeded: the same rows); use that one.
+                print(f"dataset {name!r} was made meanwhile by another run: using it")
             made.append(path)
     return made
 
