@@ -57,19 +57,18 @@ from gpytorch.mlls import ExactMarginalLogLikelihood
 from rllib_office.control.controller import Deploy
 from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
 from rllib_office.planning.bo_options import CompositeBOOptions
-from rllib_office.planning.model_predictive import price_part
-from rllib_office.planning.plan_time import PLAN_MS, PLAN_MS_MEAN, plan_time_metrics  # noqa: F401 (result keys)
+from rllib_office.planning.day_results import PLAN_MS, PLAN_MS_MEAN, plan_time_metrics  # noqa: F401 (result keys)
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_DETERMINISTIC, DEPLOYED_TOU, ScreenRule
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.office import Office
-from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario
+from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario, price_part
 
 # Streams of the experiment's seed: the first days' draws, the day's plan, the evaluations', the fits'.
 _EXPLORE_STREAM, _PLAN_STREAM, _BEST_STREAM, _FIT_STREAM = 21, 22, 23, 24
 _DTYPE = torch.float64
 
 # Result keys (DayLoop adds them to each iteration's result).
-GP_FITS, GP_DAYS = "gp_fits", "gp_days"  # beside plan_time's PLAN_MS, PLAN_MS_MEAN
+GP_FITS, GP_DAYS = "gp_fits", "gp_days"  # beside day_results' PLAN_MS, PLAN_MS_MEAN
 PLAN_CPU_MS_MEAN = "plan_cpu_ms_mean"  # the process's CPU time per plan: the one-core figure on a shared machine
 SCREENED_OUT, PLANNED = "screened_out_days", "planned_days"
 

@@ -41,13 +41,21 @@ import torch
 
 from rllib_office.control.controller import Deploy
 from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
+from rllib_office.planning.day_results import (  # noqa: F401 (result keys, read by tests and reports)
+    FITS,
+    PLAN_MS,
+    PLAN_MS_MEAN,
+    PLANNED,
+    SCREENED_OUT,
+    TRACKED_ERROR,
+    plan_time_metrics,
+)
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
-from rllib_office.planning.plan_time import PLAN_MS, PLAN_MS_MEAN, plan_time_metrics  # noqa: F401 (result keys)
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_DETERMINISTIC, DEPLOYED_TOU, ScreenRule
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.office import Office
-from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario
+from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario, price_part  # noqa: F401 (tests read it here)
 
 _STATS = ("x_mean", "x_std", "y_mean", "y_std", "y_min", "y_max")  # PlanningModel's buffers
 _ACTIVATIONS = {
@@ -59,27 +67,6 @@ _ACTIVATIONS = {
 _EXPLORE_STREAM, _BEST_STREAM = 11, 12  # of the experiment's seed: the days' draws, the evaluations'
 BOUNDS = np.array([[-1.0, 1.0]] * HOURS)
 _INSIDE = 1.0 - 1e-9  # CMA's mean strictly inside the box
-
-# Result keys (DayLoop adds them to each iteration's result).
-FITS, TRACKED_ERROR = "ensemble_fits", "ensemble_tracked_usd_per_day_mae"  # beside plan_time's PLAN_MS(_MEAN)
-SCREENED_OUT, PLANNED = "screened_out_days", "planned_days"
-
-
-def price_part(scenario: Scenario, obs: np.ndarray) -> np.ndarray:
-    """The day's tariff from its observation: the `price` part, as the office's tariff (the
-    catalogue's row, or the fixed tariff, that the float32 observation shows; a price the office
-    does not have is taken as shown). The fixed tariff where the observation shows no price."""
-    obs = np.asarray(obs, np.float64).reshape(-1)
-    start = 0
-    for part in scenario.observation:
-        size = 1 if part == "round_day" else HOURS
-        if part == "price":
-            shown = obs[start : start + size]
-            catalogue = scenario.tariff_catalogue
-            same = np.flatnonzero((catalogue.astype(np.float32) == shown.astype(np.float32)).all(axis=1))
-            return np.array(catalogue[same[0]] if len(same) else shown, np.float64)
-        start += size
-    return np.asarray(scenario.tariff, np.float64).copy()  # no price shown: one fixed tariff (validated)
 
 
 class ModelPredictivePolicy:

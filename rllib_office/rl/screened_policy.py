@@ -35,15 +35,15 @@ import numpy as np
 
 from rllib_office.control.controller import Deploy
 from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
+from rllib_office.planning.day_results import FITS, SCREENED_OUT, TRACKED_ERROR
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
-from rllib_office.planning.model_predictive import FITS, SCREENED_OUT, TRACKED_ERROR, price_part
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, ScreenRule
 from rllib_office.rl.policy import deterministic_actions, trained_policy_module
 from rllib_office.rl.screened_policy_options import ScreenedPolicyOptions
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.env import OfficeEnv
 from rllib_office.sim.office import Office
-from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario
+from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario, price_part
 
 # Deploy.role of a day (the module doc)
 UNSCREENED, FIRST_DAYS_TOU, POLICY, SCREENED_OUT_ROLE = "unscreened", "first_days_tou", "policy", "screened_out"

@@ -366,3 +366,20 @@ class OfficeChoice(ConfigModel):
         if update and {"scenario", "scenario_overrides"} & set(update):
             copy.__dict__.pop("office", None)
         return copy
+
+
+def price_part(scenario: Scenario, obs: np.ndarray) -> np.ndarray:
+    """The day's tariff from its observation: the `price` part, as the office's tariff (the
+    catalogue's row, or the fixed tariff, that the float32 observation shows; a price the office
+    does not have is taken as shown). The fixed tariff where the observation shows no price."""
+    obs = np.asarray(obs, np.float64).reshape(-1)
+    start = 0
+    for part in scenario.observation:
+        size = 1 if part == "round_day" else HOURS
+        if part == "price":
+            shown = obs[start : start + size]
+            catalogue = scenario.tariff_catalogue
+            same = np.flatnonzero((catalogue.astype(np.float32) == shown.astype(np.float32)).all(axis=1))
+            return np.array(catalogue[same[0]] if len(same) else shown, np.float64)
+        start += size
+    return np.asarray(scenario.tariff, np.float64).copy()  # no price shown: one fixed tariff (validated)
