@@ -1,15 +1,17 @@
 # The frontier (issue 25): every office x 5 seeds x 1,000 real days, the day-planning controllers
-# beside the black-box ones, with no pretraining (each learns from its own days only).
+# beside the black-box ones, with no pretraining run (each learns from its own days; the prior arm
+# starts from the shipped pretrained SAC, rllib_office/pretrained/pretrain_sac).
 #   rllib-office sweep frontier --out results/sweeps/frontier
 #   rllib-office report results/sweeps/frontier
-# 4 offices x 5 seeds x 4 controllers = 80 trials of 1,000 days. The pretrained arms (best.yaml,
+# 4 offices x 5 seeds x 5 controllers = 100 trials of 1,000 days. The pretrained arms (best.yaml,
 # Offline-Online SAC) and CMA-ES per price profile (rtp only) need a pretraining per office and
 # run in their office's own sweeps (practitioner, future_work_rtp).
 name: frontier
-description: composite_bo and model_predictive beside Optuna's GP and CMA-ES on every office, 5 seeds, 1,000 real days.
+description: composite_bo, model_predictive and model_predictive_prior beside Optuna's GP and CMA-ES on every office, 5 seeds, 1,000 real days.
 experiments:
   - {config: composite_bo, label: "composite BO (qUCB, screened)"}
   - {config: model_predictive, label: "model-predictive (Thompson)"}
+  - {config: model_predictive_prior, label: "model-predictive, pretrained prior"}
   - {config: gp, label: GP, overrides: {blackbox: {real_days: 1000}}}
   - {config: cmaes, label: CMA-ES, overrides: {blackbox: {real_days: 1000}}}
 grid:
