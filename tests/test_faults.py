@@ -3,8 +3,8 @@
 - a worker node lost mid-sweep: a real two-node Ray on 127.0.0.1 (test_cluster's fixture: a temp
   dir, token and free ports of its own), the worker node's processes SIGKILLed by pid while a
   trial runs there; Tune restores that trial from its last checkpoint on the head node;
-- the storage endpoint gone for a while: the moto S3 server (test_storage's fixture) stopped
-  mid-sweep and started again on the same port.
+- the storage endpoint gone for a while: the moto S3 server (tests/moto_s3.py, the storage
+  tests' fixture) stopped mid-sweep and started again on the same port.
 
 Each compares every trial's day table with an uninterrupted run's, day for day.
 """
@@ -23,6 +23,7 @@ import own_session
 import pandas as pd
 import pytest
 import yaml
+from moto_s3 import BUCKET
 from test_cluster import BIN, ROOT, _pids_of, two_nodes  # noqa: F401 (two_nodes: the fixture)
 
 from rllib_office.errors import ConfigError
@@ -213,60 +214,15 @@ def test_a_sweep_that_loses_its_worker_node_finishes_on_the_head_with_every_day_
     assert f"- {lost['trial']}: restored from {r['checkpoint']} (written on node {killed['node']})" in md
 
 
-BUCKET = "runs"
-
-
-@pytest.fixture
-def s3_outage(tmp_path, monkeypatch):
-    """A moto S3 server on a free loopback port that the test can stop and start again on the same
-    port (moto keeps the buckets in this process); yields (env, stop, start). The test's own
-    process reads the bucket (local_copy) through the same environment."""
-    import boto3
-    from moto.server import ThreadedMotoServer
-
-    from rllib_office.storage import STAGE_ENV
-
-    servers = [ThreadedMotoServer(ip_address="127.0.0.1", port=0, verbose=False)]
-    servers[0].start()
-    host, port = servers[0].get_host_and_port()
-    env = {
-        "AWS_ACCESS_KEY_ID": "testing",
-        "AWS_SECRET_ACCESS_KEY": "testing",
-        "AWS_DEFAULT_REGION": "us-east-1",
-        "AWS_ENDPOINT_URL": f"http://{host}:{port}",
-        STAGE_ENV: str(tmp_path / "stage"),
-    }
-    for key, value in env.items():  # the test reads the bucket too (local_copy)
-        monkeypatch.setenv(key, value)
-    boto3.client("s3", endpoint_url=env["AWS_ENDPOINT_URL"], region_name="us-east-1",
-                 aws_access_key_id="testing", aws_secret_access_key="testing").create_bucket(Bucket=BUCKET)  # fmt: skip
-    up = [True]
-
-    def stop() -> None:
-        servers[-1].stop()
-        up[0] = False
-
-    def start() -> None:
-        servers.append(ThreadedMotoServer(ip_address="127.0.0.1", port=port, verbose=False))
-        servers[-1].start()
-        up[0] = True
-
-    try:
-        yield env, stop, start
-    finally:
-        if up[0]:
-            servers[-1].stop()
-
-
 def _keys(env: dict[str, str], uri: str) -> list[str]:
     """Every file under a URI, relative to it ([] while the server is down)."""
     import pyarrow.fs as pafs
 
     fs = pafs.S3FileSystem(
         endpoint_override=env["AWS_ENDPOINT_URL"],
-        access_key="testing",
-        secret_key="testing",
-        region="us-east-1",
+        access_key=env["AWS_ACCESS_KEY_ID"],
+        secret_key=env["AWS_SECRET_ACCESS_KEY"],
+        region=env["AWS_DEFAULT_REGION"],
         retry_strategy=pafs.AwsStandardS3RetryStrategy(1),
     )
     root = uri.removeprefix("s3://")
@@ -277,11 +233,12 @@ def _keys(env: dict[str, str], uri: str) -> list[str]:
     return sorted(i.path[len(root) + 1 :] for i in infos if i.type == pafs.FileType.File)
 
 
-def _storage_sweep(path: Path) -> Path:
-    """Both kinds, one seed, side by side."""
+def _outage_sweep(tmp_path: Path, out: str) -> list[str]:
+    """The `sweep` command of the outage tests: both kinds, one seed, side by side, into `out`."""
     data = {"name": "outage", "experiments": _experiments(), "grid": {"seed": [0]}, "max_concurrent_trials": 2}
+    path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump(data))
-    return path
+    return [sys.executable, "-m", "rllib_office.cli", "sweep", str(path), "--out", out, "--num-cpus", "2"]
 
 
 RAY_START_TIMED_OUT = "The current node timed out during startup"  # ray/_private/node.py: a fixed 30 s
@@ -349,18 +306,16 @@ def _assert_whole_in_the_bucket(env: dict[str, str], out: str) -> None:
 
 @pytest.mark.slow
 @pytest.mark.timeout(900)
-def test_a_sweep_through_a_storage_outage_of_seconds_finishes_with_everything_in_the_bucket_once(s3_outage, tmp_path):
-    env, stop, start = s3_outage
-    env = {**os.environ, **env, "RAY_ADDRESS": ""}
+def test_a_sweep_through_a_storage_outage_of_seconds_finishes_with_everything_in_the_bucket_once(moto_s3, tmp_path):
+    env = {**os.environ, **moto_s3.env, "RAY_ADDRESS": ""}
     out = f"s3://{BUCKET}/sweeps/outage"
-    cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(_storage_sweep(tmp_path / "s.yaml")),
-           "--out", out, "--num-cpus", "2"]  # fmt: skip
+    cmd = _outage_sweep(tmp_path, out)
     log = tmp_path / "sweep.log"
     proc = _started(cmd, env, out, log)
     try:
-        stop()
+        moto_s3.stop()
         time.sleep(OUTAGE_S)
-        start()
+        moto_s3.start()
         proc.wait(timeout=600)
     finally:
         own_session.kill(proc)
@@ -372,16 +327,14 @@ def test_a_sweep_through_a_storage_outage_of_seconds_finishes_with_everything_in
 
 @pytest.mark.slow
 @pytest.mark.timeout(1200)
-def test_an_outage_past_the_retries_fails_in_one_line_and_resume_completes(s3_outage, tmp_path):
-    env, stop, start = s3_outage
-    env = {**os.environ, **env, "RAY_ADDRESS": "", "RLLIB_OFFICE_STORAGE_RETRY_S": "3"}
+def test_an_outage_past_the_retries_fails_in_one_line_and_resume_completes(moto_s3, tmp_path):
+    env = {**os.environ, **moto_s3.env, "RAY_ADDRESS": "", "RLLIB_OFFICE_STORAGE_RETRY_S": "3"}
     out = f"s3://{BUCKET}/sweeps/outage"
-    cmd = [sys.executable, "-m", "rllib_office.cli", "sweep", str(_storage_sweep(tmp_path / "s.yaml")),
-           "--out", out, "--num-cpus", "2"]  # fmt: skip
+    cmd = _outage_sweep(tmp_path, out)
     log = tmp_path / "sweep.log"
     proc = _started(cmd, env, out, log)
     try:
-        stop()  # until the command gives up
+        moto_s3.stop()  # until the command gives up
         proc.wait(timeout=600)
     finally:
         own_session.kill(proc)
@@ -389,7 +342,7 @@ def test_an_outage_past_the_retries_fails_in_one_line_and_resume_completes(s3_ou
     assert proc.returncode == 1, text[-4000:]
     said = [line for line in text.splitlines() if line.startswith("rllib-office: ")]
     assert len(said) == 1 and "--resume" in said[0] and out in said[0], text[-3000:]  # one line: what to run
-    start()
+    moto_s3.start()
     resumed = _run([*cmd, "--resume"], env, timeout=600)
     assert resumed.returncode == 0, resumed.stderr[-4000:]
     _assert_whole_in_the_bucket(env, out)

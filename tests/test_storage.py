@@ -15,35 +15,17 @@ import own_session
 import pandas as pd
 import pytest
 import yaml
+from moto_s3 import BUCKET
 
 from rllib_office.storage import STAGE_ENV, exists, is_uri, local_copy, location
 
-BUCKET = "runs"
 DAYS = 500  # per trial: long enough that the poll sees a trial mid-run
 
 
 @pytest.fixture
-def s3(tmp_path, monkeypatch) -> dict[str, str]:
-    """A moto S3 server on a free loopback port, one bucket, and the environment that points
-    pyarrow (and so Tune and the suite) at it; the mirror under tmp_path."""
-    import boto3
-    from moto.server import ThreadedMotoServer
-
-    server = ThreadedMotoServer(ip_address="127.0.0.1", port=0, verbose=False)
-    server.start()
-    host, port = server.get_host_and_port()
-    env = {
-        "AWS_ACCESS_KEY_ID": "testing",
-        "AWS_SECRET_ACCESS_KEY": "testing",
-        "AWS_DEFAULT_REGION": "us-east-1",
-        "AWS_ENDPOINT_URL": f"http://{host}:{port}",
-        STAGE_ENV: str(tmp_path / "stage"),
-    }
-    for key, value in env.items():
-        monkeypatch.setenv(key, value)
-    boto3.client("s3", endpoint_url=env["AWS_ENDPOINT_URL"]).create_bucket(Bucket=BUCKET)
-    yield env
-    server.stop()
+def s3(moto_s3) -> dict[str, str]:
+    """The moto server's environment (tests/moto_s3.py): one bucket, the mirror under tmp_path."""
+    return moto_s3.env
 
 
 def _keys(uri: str) -> list[str]:
