@@ -18,6 +18,7 @@ import own_session
 import pandas as pd
 import pytest
 
+from rllib_office.config_files import nested
 from rllib_office.errors import ConfigError
 from rllib_office.orchestration.config.experiment import Experiment, load_experiment
 from rllib_office.planning.ensemble import OnlineEnsemble, PlanningEnsemble
@@ -291,21 +292,31 @@ def test_screened_exploration_deploys_only_candidates_that_pass(ray_session, tmp
     _check_schedule_and_ensemble(exp, tmp_path / "run")
 
 
-@pytest.mark.slow
-def test_screened_reverse_dagger_runs_on_real_time_prices_billing_each_days_tariff(ray_session, tmp_path):
-    """On the rtp office every predicted bill is at the day's drawn tariff: the screen compares
-    candidates with TOU of that day's tariff, and planning days are earned and trained on."""
+# The screened smoke on real-time prices: the rtp test's run, and the resume test's uninterrupted run.
+RTP_SCREENED = {"scenario": "officelearn-2021-rtp", "online.real_days": 100, "ensemble.screen_candidates": 4}
+
+
+@pytest.fixture(scope="module")
+def rtp_screened_run(ray_session, tmp_path_factory) -> tuple[Experiment, Path]:
     from rllib_office.orchestration.training.train import run_experiment
 
-    over = {"scenario": "officelearn-2021-rtp", "online": {"real_days": 100}, "ensemble": {"screen_candidates": 4}}
-    exp = load_experiment(SMOKE, over)
-    run_experiment(exp, tmp_path / "run", progress=False)
-    records = _check_screening(exp, tmp_path / "run")
+    exp = load_experiment(SMOKE, nested(RTP_SCREENED))  # as `--set` reads them
+    out = tmp_path_factory.mktemp("rtp") / "run"
+    run_experiment(exp, out, progress=False)
+    return exp, out
+
+
+@pytest.mark.slow
+def test_screened_reverse_dagger_runs_on_real_time_prices_billing_each_days_tariff(rtp_screened_run):
+    """On the rtp office every predicted bill is at the day's drawn tariff: the screen compares
+    candidates with TOU of that day's tariff, and planning days are earned and trained on."""
+    exp, run = rtp_screened_run
+    records = _check_screening(exp, run)
     catalogue = load_scenario(exp.scenario).tariff_catalogue
     tariffs = np.asarray([r["tariff"] for r in records])
     assert all(any(np.array_equal(t, g) for g in catalogue) for t in tariffs)  # each a catalogue profile
     assert len(np.unique(tariffs, axis=0)) > 1  # the days' tariffs differ: not one fixed tariff
-    assert _results(tmp_path / "run")[-1]["planning_days"] > 0
+    assert _results(run)[-1]["planning_days"] > 0
 
 
 def test_the_tracked_error_bills_each_day_at_its_own_tariff():
@@ -334,20 +345,20 @@ def test_the_tracked_error_bills_each_day_at_its_own_tariff():
 
 
 @pytest.mark.slow
-def test_resume_after_kill_continues_the_ensemble_and_the_schedule(ray_session, tmp_path):
+def test_resume_after_kill_continues_the_ensemble_and_the_schedule(rtp_screened_run, tmp_path):
     """`rllib-office train` of the screened smoke on real-time prices (every stream drawn: the
     office's profiles, the screened days' office, the planning envs' profiles), killed (SIGKILL)
     past the first fits and run again: restored, it continues the ensemble, the schedule and the
-    screening, and deploys the uninterrupted run's days, day for day: the same points and bills."""
-    from rllib_office.orchestration.training.train import run_experiment
+    screening, and deploys the uninterrupted run's days (the module's run of the same config and
+    seed), day for day: the same points and bills."""
     from rllib_office.orchestration.training.tune_files import read_results
 
-    sets = {"scenario": "officelearn-2021-rtp", "online.real_days": 150, "ensemble.screen_candidates": 4}
+    exp, whole = rtp_screened_run
     run = tmp_path / "run"
     cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(SMOKE), "--out", str(run), "--num-cpus", "2",
            "--set", "online.checkpoint_every_iterations=1",
            "--set", f"online.checkpoints_to_keep={own_session.KEEP_ALL}"]  # fmt: skip
-    cmd += [a for k, v in sets.items() for a in ("--set", f"{k}={v}")]
+    cmd += [a for k, v in RTP_SCREENED.items() for a in ("--set", f"{k}={v}")]
     env = {**os.environ, "RAY_ADDRESS": "", "TUNE_GLOBAL_CHECKPOINT_S": "1"}  # Tune's state: every second
     own_session.kill_once_restorable(cmd, env, run, checkpoint_every=3)  # past the first fits
     assert not (run / "summary.json").exists()
@@ -358,10 +369,7 @@ def test_resume_after_kill_continues_the_ensemble_and_the_schedule(ray_session, 
     assert resumed, "the second session started from day 0, not from a checkpoint"
     assert resumed[0]["planning_fits"] > 0  # the restored ensemble, not a fresh one
     assert resumed[0]["planning_days"] > 0  # ... with planning envs drawing profiles, to continue
-    over = {"scenario": sets["scenario"], "online": {"real_days": 150}, "ensemble": {"screen_candidates": 4}}
-    exp = load_experiment(SMOKE, over)
-    run_experiment(exp, tmp_path / "whole", progress=False)  # the same config and seed, uninterrupted
-    own_session.assert_the_uninterrupted_days(run, tmp_path / "whole")
+    own_session.assert_the_uninterrupted_days(run, whole)
     _check_schedule_and_ensemble(exp, run)  # records cover every day once: the ensemble continued
     _check_screening(exp, run)  # ... and so does the screening, its records and its count
 
