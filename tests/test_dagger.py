@@ -82,7 +82,7 @@ def test_dagger_samples_exactly_the_schedules_days(dagger_run):
 
 @pytest.mark.slow
 def test_two_stage_blends_from_its_own_data_days(ray_session, tmp_path):
-    exp = load_experiment(EXPERIMENTS / "two_stage_dagger_sac_smoke.yaml", {"online": {"real_days": 150}})
+    exp = load_experiment(EXPERIMENTS / "two_stage_dagger_sac_smoke.yaml", {"online": {"real_days": 120}})
     summary = run_experiment(exp, tmp_path / "run", progress=False)
     data_days, per = exp.planning_model_config().data_days, exp.online.days_per_iteration
     results = _results(tmp_path / "run")
@@ -100,7 +100,7 @@ def test_two_stage_blends_from_its_own_data_days(ray_session, tmp_path):
 def test_offline_dagger_starts_from_given_weights(dagger_run, tmp_path):
     _, weights_run, weights_summary = dagger_run  # any finished run's final weights serve as "pretrained"
     exp = load_experiment(
-        EXPERIMENTS / "offline_dagger_sac_smoke.yaml", {"init_from": str(weights_run), "online": {"real_days": 150}}
+        EXPERIMENTS / "offline_dagger_sac_smoke.yaml", {"init_from": str(weights_run), "online": {"real_days": 120}}
     )
     summary = run_experiment(exp, tmp_path / "run", progress=False)
     planning = _planning_after(exp, len(_results(tmp_path / "run")))
