@@ -211,6 +211,38 @@ def test_the_paper_against_this_run_counts_the_seeds_that_agree():
     assert "It holds in 1 of 3 seeds; 1 beat TOU sooner and 1 later or never than the paper's 8,000 days" in text
 
 
+def test_a_fine_tunings_dip_and_pretrained_policy_per_seed_by_hand():
+    """Window 10, horizon 100: seed 0 stays at its first evaluation (dip 0); seed 1 pays 20 above
+    it for days 40-69, so its worst window is 20 above, first reached on day 49 (days 40-49, all
+    high), TOU + 15 is above TOU, and its data cost is 77 (day 76's window holds 3 high days, 20 x
+    3/10 >= 5 above the start; day 77's 2); a trial without a dip horizon is left out."""
+    from rllib_office.orchestration.report.text import DIP_DAYS, dip_markdown, seed_dips
+
+    start = TOU - 5.0
+    flat, rise = np.full(200, start), np.r_[np.full(40, start), np.full(30, start + 20.0), np.full(130, start)]
+    trials = []
+    for seed, cost in enumerate((flat, rise)):
+        t = _trial(cost, group="Offline-Online X")
+        t.evals["cost_usd"] = start - 10.0  # the policy improves; the dip is against where it started
+        t.evals.loc[0, "cost_usd"] = start
+        t.summary.update({"seed": seed, DIP_DAYS: 100})
+        trials.append(t)
+    trials.append(_trial(rise, group="Online SAC"))  # no dip horizon: not a fine-tuning
+    dips = seed_dips(trials)
+    assert list(dips) == ["Offline-Online X"]
+    s0, s1 = dips["Offline-Online X"]
+    assert (s0["dip_usd_per_day"], s0["data_cost_days"]) == (0.0, 0)
+    assert s1["dip_usd_per_day"] == pytest.approx(20.0) and s1["dip_peak_day"] == 49 and s1["data_cost_days"] == 77
+    assert s1["worst_window_usd_per_day"] == pytest.approx(TOU + 15.0)
+    md = dip_markdown(dips, SCENARIO, BASE)
+    days = SCENARIO.business_days_per_year
+    row = (
+        f"| Offline-Online X | 1 | {_annual(start):,.0f} | {20.0 * days:,.0f} | 49 | {_annual(TOU + 15.0):,.0f} | "
+        f"{15.0 * days:,.0f} | 77 |"
+    )
+    assert row in md and "within the first 100 real days" in md
+
+
 def test_the_paper_offices_baselines_are_searched_once_a_process_and_handed_out_as_copies(monkeypatch):
     """A report calls all_baselines per office, a test process for every kept sweep: the
     exhaustive oracle (about 5 s of CPU) runs once per content; a caller's edit stays its own."""

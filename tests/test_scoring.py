@@ -77,3 +77,15 @@ def test_without_the_tie_the_kept_run_hangs_on_rounding():
     rolling = pd.Series(cost).rolling(WINDOW, min_periods=1).mean().to_numpy()
     last = [int(np.flatnonzero(t >= tou)[-1]) + 1 for t in (trailing, rolling)]
     assert last == [165, 619], last
+
+
+def test_the_dip_is_the_worst_trailing_window_above_the_first_evaluation_within_the_horizon():
+    """By hand, window 2 (fewer days at the start): the trailing means of 1, 3, 5, 1, 1, 9 are
+    1, 2, 4, 3, 1, 5. Within 5 days the worst is 4 on day 2: 2 above a first evaluation of 2;
+    the 5 on day 5 lies past the horizon until it is 6; above 10 nothing rose (0)."""
+    from rllib_office.orchestration.scoring import dip
+
+    cost = np.array([1.0, 3.0, 5.0, 1.0, 1.0, 9.0])
+    assert dip(cost, 2.0, 2, 5) == (2.0, 2, 4.0)
+    assert dip(cost, 2.0, 2, 6) == (3.0, 5, 5.0)
+    assert dip(cost, 10.0, 2, 5) == (0.0, 2, 4.0)

@@ -129,3 +129,28 @@ def test_a_sweeps_progress_bar_names_a_trial_by_its_label_varied_fields_and_seed
         bar.on_trial_result(1, trials, t, {"real_days": 10, "eval_cost_usd_per_day": 50.0})
     assert "trial=Offline-Online SAC, online.offline_fraction=0.35, seed 2" in bar.bar.postfix, bar.bar.postfix
     bar.on_experiment_end(trials)
+
+
+@pytest.mark.parametrize(
+    ("name", "pairs", "trials"),
+    [
+        (
+            "offline_to_online",
+            {"sac": "pretrain_sac", "cql": "pretrain_cql", "cal_ql": "pretrain_cal_ql", "tqc": "pretrain_tqc",
+             "iql": "pretrain_iql"},
+            25,
+        ),
+        ("offline_to_online_rtp", {"sac": "pretrain_sac_rtp", "cql": "pretrain_cql_rtp"}, 10),
+    ],
+)  # fmt: skip
+def test_offline_to_online_counts_each_fine_tuning_from_its_own_pretraining_before_ray(name, pairs, trials):
+    """Each fine-tuning starts from the pretraining of its own algorithm (or the shipped SAC
+    bundle), 5 seeds x 2,000 real days, counted before Ray starts."""
+    s = load_sweep(name)
+    assert s.trials == trials and s.real_days == trials * 2000
+    assert all(s.needs_init.values()) and s.sweep.pretrain is None
+    started = {e["algorithm"] if "algorithm" in e else "sac": Path(e["init_from"]).name for e in s.experiments.values()}
+    assert started == pairs
+    assert {e.get("scenario") for e in s.experiments.values()} == (
+        {"officelearn-2021-rtp"} if name.endswith("rtp") else {"officelearn-2021"}
+    )

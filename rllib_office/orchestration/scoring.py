@@ -5,6 +5,8 @@ Pure functions of `days.parquet` and `evals.parquet` (docs/method.md, "The score
 - data cost: the number of real days before the trailing mean (window W, stated in the result)
   of the deployed daily cost falls below TOU's (by more than half a cent: `TIE_USD_PER_DAY`) and
   stays below to the end of the run;
+- the dip (a fine-tuning's): the largest trailing mean of the deployed cost above the pretrained
+  policy's first evaluation within the first `score.dip_days` real days;
 - annual cost = business days x $/day + the Social Game's yearly cost (every RL controller
   runs the game); regret = what was paid above the oracle.
 """
@@ -12,7 +14,7 @@ Pure functions of `days.parquet` and `evals.parquet` (docs/method.md, "The score
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -48,6 +50,27 @@ def data_cost_days(cost: np.ndarray, tou_usd_per_day: float, window: int) -> int
         return 0
     last = int(above[-1])
     return None if last == len(cost) - 1 else last + 1
+
+
+class Dip(NamedTuple):
+    """A fine-tuning's dip (`dip`): $/day above its first evaluation (0: never above), the day
+    (0-based) its worst trailing window ends, and that window's mean $/day."""
+
+    usd_per_day: float
+    peak_day: int
+    worst_usd_per_day: float
+
+
+def dip(cost: np.ndarray, first_eval_usd_per_day: float, window: int, within_days: int) -> Dip:
+    """How far a fine-tuning's deployed cost rose above where it started: the largest trailing
+    mean (window `window`, fewer days at the start, as every score) over the first `within_days`
+    real days, against the first evaluation's cost (the pretrained policy, before any update)."""
+    trailing = trailing_mean(cost, window)[:within_days]
+    if len(trailing) == 0:
+        raise ValueError("dip: no real day in the table")
+    peak = int(np.argmax(trailing))
+    worst = float(trailing[peak])
+    return Dip(max(0.0, worst - first_eval_usd_per_day), peak, worst)
 
 
 def _annual(scenario: Scenario, usd_per_day: float | None) -> float | None:
@@ -130,4 +153,7 @@ def run_summary(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_tim
                 "eval_first_usd_per_year": _annual(scenario, float(e[0])),
             }
         )
+    if exp.init_from is not None and exp.score.dip_days is not None and len(cost) and len(evals):
+        d = dip(cost, float(evals["cost_usd"].iloc[0]), w, exp.score.dip_days)
+        out.update({"dip_days": exp.score.dip_days, "dip_usd_per_day": d.usd_per_day, "dip_peak_day": d.peak_day})
     return out

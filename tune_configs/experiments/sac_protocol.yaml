@@ -19,3 +19,4 @@ sac:
   target_entropy: auto          # RLlib's default -|A| = -10; lower (e.g. -20): a less random deployed action
 score:
   window_days: 100              # trailing window of the data cost and of the final cost
+  dip_days: 500                 # a fine-tuning's dip: its worst trailing window above its first evaluation, in these days

@@ -232,6 +232,11 @@ class ScoreParams(ConfigModel):
     """How a run's tables become scores (docs/method.md, "The scores")."""
 
     window_days: int = Field(ge=1, description="trailing window of the data cost and final cost")
+    dip_days: int | None = Field(
+        None,
+        ge=1,
+        description="a fine-tuning's dip: its worst trailing window above its first evaluation, in these days",
+    )
 
 
 class Experiment(OfficeChoice):

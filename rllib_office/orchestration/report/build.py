@@ -34,9 +34,11 @@ from rllib_office.orchestration.config.experiment import Kind
 from rllib_office.orchestration.config.sweep import Sweep
 from rllib_office.orchestration.report.tables import COST_AT_DAYS, REGRET_AT_DAYS, Trial, group_figures
 from rllib_office.orchestration.report.text import (
+    dip_markdown,
     group_lines,
     paper_against_run_markdown,
     seed_data_costs,
+    seed_dips,
     shows_markdown,
 )
 from rllib_office.paths import CONFIG_DIR
@@ -378,6 +380,9 @@ def _office_report(out: Path, trials: list[Trial], sweep: Sweep, scenario: Any, 
         + "\n"
         + paper_against_run_markdown(per_seed, claims, days)
     )
+    dips = seed_dips(trials)
+    if dips:  # fine-tunings scored with a dip horizon (score.dip_days)
+        md += "\n" + dip_markdown(dips, scenario, base)
     numbers = {
         "sweep": sweep.name,
         "scenario": scenario.name,
@@ -389,6 +394,8 @@ def _office_report(out: Path, trials: list[Trial], sweep: Sweep, scenario: Any, 
         "shows": lines,
         "data_cost_per_seed": {g: [{"seed": s, "days": dc} for s, dc in v] for g, v in per_seed.items()},
     }
+    if dips:
+        numbers["dip_per_seed"] = dips
     name, suffix = (f"{sweep.name}, {office}", f"_{office}") if office else (sweep.name, "")
     titles = {"deployed": "deployed cost against real days", "policy": "deterministic policy against real days"}
     for curve, png in (("deployed", "cost_vs_real_days"), ("policy", "policy_vs_real_days")):

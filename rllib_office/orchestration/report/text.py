@@ -90,6 +90,71 @@ def seed_data_costs(trials: list[Trial]) -> dict[str, list[tuple[int, int | None
     return {g: sorted(v) for g, v in out.items()}
 
 
+DIP_DAYS = "dip_days"  # in a fine-tuning's summary.json: the horizon of its dip (score.dip_days)
+
+
+def seed_dips(trials: list[Trial]) -> dict[str, list[dict[str, Any]]]:
+    """group -> per seed of every fine-tuning whose summary has a dip horizon: its pretrained
+    policy (the first evaluation, $/day), its dip (scoring.dip) and the data cost, from the tables."""
+    from rllib_office.orchestration.scoring import data_cost_days, dip
+
+    out: dict[str, list[dict[str, Any]]] = {}
+    for t in trials:
+        if DIP_DAYS not in t.summary or not len(t.evals):
+            continue
+        w, cost, within = int(t.summary["window_days"]), t.deployed_cost(), int(t.summary[DIP_DAYS])
+        first = float(t.evals["cost_usd"].iloc[0])
+        d = dip(cost, first, w, within)
+        out.setdefault(t.group, []).append(
+            {
+                "seed": int(t.summary["seed"]),
+                "within_days": within,
+                "first_eval_usd_per_day": first,
+                "dip_usd_per_day": d.usd_per_day,
+                "dip_peak_day": d.peak_day,
+                "worst_window_usd_per_day": d.worst_usd_per_day,
+                "data_cost_days": data_cost_days(cost, float(t.summary["tou_usd_per_day"]), w),
+            }
+        )
+    return {g: sorted(v, key=lambda r: r["seed"]) for g, v in out.items()}
+
+
+def dip_markdown(dips: dict[str, list[dict[str, Any]]], scenario: Scenario, baselines: dict) -> str:
+    """`## The pretrained policies and the dip`: each fine-tuning's seeds, its pretrained policy
+    (the first evaluation, before any update) against TOU, the dip above it within the horizon,
+    where it peaks, and whether that worst window is above TOU; nothing without fine-tunings."""
+    if not dips:
+        return ""
+    tou = baselines["tou"].usd_per_year
+    horizon = next(iter(dips.values()))[0]
+
+    def yr(usd_per_day: float) -> float:
+        return float(annual_cost_usd(usd_per_day, scenario))
+
+    per_day_yr = float(scenario.business_days_per_year)
+    out = [
+        "## The pretrained policies and the dip",
+        "",
+        f"Per seed: the pretrained policy's cost at its first evaluation (before any update), the dip (the "
+        f"largest trailing-window mean of the deployed cost above that, within the first {horizon['within_days']:,} "
+        f"real days; 0: never above it), the day it peaks, the worst trailing window against TOU's "
+        f"${tou:,.0f}/yr, and the data cost.",
+        "",
+        "| controller | seed | pretrained policy $/yr | dip $/yr | peak day | worst window $/yr | worst above TOU $/yr "
+        "| data cost (real days) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for group, rows in dips.items():
+        for r in rows:
+            worst = yr(r["worst_window_usd_per_day"])
+            out.append(
+                f"| {group} | {r['seed']} | {yr(r['first_eval_usd_per_day']):,.0f} | "
+                f"{r['dip_usd_per_day'] * per_day_yr:,.0f} | {r['dip_peak_day']:,} | {worst:,.0f} | "
+                f"{max(0.0, worst - tou):,.0f} | {_days(r['data_cost_days'])} |"
+            )
+    return "\n".join(out) + "\n"
+
+
 def _days(dc: int | None) -> str:
     return "never" if dc is None else f"{dc:,}"
 
