@@ -154,3 +154,14 @@ def test_offline_to_online_counts_each_fine_tuning_from_its_own_pretraining_befo
     assert {e.get("scenario") for e in s.experiments.values()} == (
         {"officelearn-2021-rtp"} if name.endswith("rtp") else {"officelearn-2021"}
     )
+
+
+def test_an_experiments_relative_init_from_names_the_folder_where_the_sweep_was_started(tmp_path, monkeypatch):
+    """Tune runs each trial in a working folder of its own, where it validates its experiment
+    again: the experiment's relative `init_from` must already name the folder under the
+    command's working directory, not one under the trial's."""
+    s = load_sweep("offline_to_online")
+    started = Path.cwd()
+    monkeypatch.chdir(tmp_path)
+    exp = s.trial_experiment({"experiment": "offline_online_cql", "seed": 0}, None)
+    assert exp.init_from == str(started / "results" / "pretrain_cql")

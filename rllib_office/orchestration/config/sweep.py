@@ -184,6 +184,17 @@ def _validate(source: str, where: str, data: dict[str, Any]) -> Experiment:
     return validated(Experiment, data, f"{source}: {where}")
 
 
+def _where_the_command_runs(data: dict[str, Any], exp: Experiment) -> dict[str, Any]:
+    """The experiment's folders as its validation made them (absolute where the command runs):
+    each trial validates its experiment again in a working folder of its own, where an
+    experiment's relative `init_from` (`results/pretrain_cql`) or dataset folder would name
+    nothing."""
+    data = deep_merge(data, {"init_from": exp.init_from} if exp.init_from is not None else {})
+    if exp.pretrain is not None:
+        data = deep_merge(data, {"pretrain": {"dataset": exp.pretrain.dataset}})
+    return data
+
+
 def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> ResolvedSweep:
     """A validated sweep from a YAML (a name in tune_configs/sweeps/ or a path) and overrides."""
     path = config_path(path, SWEEP_DIR, "sweep")
@@ -200,6 +211,7 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
         file = config_path(ref.config, EXPERIMENT_DIR, f"{source}: experiments[{i}]", "experiment", path.parent)
         exp_data = deep_merge(deep_merge(read_config(file), sweep.overrides), ref.overrides)
         exp = _validate(source, f"experiments[{i}] ({file.name})", exp_data)
+        exp_data = _where_the_command_runs(exp_data, exp)
         if exp.name in experiments:
             raise ConfigError(f"{source}: experiments[{i}]: experiment {exp.name!r} is listed twice")
         experiments[exp.name] = exp_data
