@@ -80,12 +80,12 @@ def test_without_the_tie_the_kept_run_hangs_on_rounding():
 
 
 def test_the_dip_is_the_worst_trailing_window_above_the_first_evaluation_within_the_horizon():
-    """By hand, window 2 (fewer days at the start): the trailing means of 1, 3, 5, 1, 1, 9 are
-    1, 2, 4, 3, 1, 5. Within 5 days the worst is 4 on day 2: 2 above a first evaluation of 2;
-    the 5 on day 5 lies past the horizon until it is 6; above 10 nothing rose (0)."""
+    """By hand, window 2: the whole windows of 7, 1, 5, 1, 1, 9 (days 1-5) average 4, 3, 3, 1, 5;
+    day 0 alone (7) is no window. Within 5 days the worst is 4 on day 1: 2 above a first
+    evaluation of 2; the 5 on day 5 lies past the horizon until it is 6; above 10 nothing rose."""
     from rllib_office.orchestration.scoring import dip
 
-    cost = np.array([1.0, 3.0, 5.0, 1.0, 1.0, 9.0])
-    assert dip(cost, 2.0, 2, 5) == (2.0, 2, 4.0)
+    cost = np.array([7.0, 1.0, 5.0, 1.0, 1.0, 9.0])
+    assert dip(cost, 2.0, 2, 5) == (2.0, 1, 4.0)
     assert dip(cost, 2.0, 2, 6) == (3.0, 5, 5.0)
-    assert dip(cost, 10.0, 2, 5) == (0.0, 2, 4.0)
+    assert dip(cost, 10.0, 2, 5) == (0.0, 1, 4.0)

@@ -5,8 +5,8 @@ Pure functions of `days.parquet` and `evals.parquet` (docs/method.md, "The score
 - data cost: the number of real days before the trailing mean (window W, stated in the result)
   of the deployed daily cost falls below TOU's (by more than half a cent: `TIE_USD_PER_DAY`) and
   stays below to the end of the run;
-- the dip (a fine-tuning's): the largest trailing mean of the deployed cost above the pretrained
-  policy's first evaluation within the first `score.dip_days` real days;
+- the dip (a fine-tuning's): the largest trailing window's mean of the deployed cost above the
+  pretrained policy's first evaluation, of the windows ending within the first `score.dip_days`;
 - annual cost = business days x $/day + the Social Game's yearly cost (every RL controller
   runs the game); regret = what was paid above the oracle.
 """
@@ -62,15 +62,16 @@ class Dip(NamedTuple):
 
 
 def dip(cost: np.ndarray, first_eval_usd_per_day: float, window: int, within_days: int) -> Dip:
-    """How far a fine-tuning's deployed cost rose above where it started: the largest trailing
-    mean (window `window`, fewer days at the start, as every score) over the first `within_days`
-    real days, against the first evaluation's cost (the pretrained policy, before any update)."""
-    trailing = trailing_mean(cost, window)[:within_days]
+    """How far a fine-tuning's deployed cost rose above where it started: the largest mean of
+    `window` whole days (a trailing window ending within the first `within_days` real days; a
+    window of the first few days alone is one noisy day or a few, not a window's cost) against
+    the first evaluation's cost (the pretrained policy, before any update)."""
+    trailing = trailing_mean(cost, window)[window - 1 : within_days]
     if len(trailing) == 0:
-        raise ValueError("dip: no real day in the table")
+        raise ValueError(f"dip: no whole {window}-day window ends within the first {within_days} of {len(cost)} days")
     peak = int(np.argmax(trailing))
     worst = float(trailing[peak])
-    return Dip(max(0.0, worst - first_eval_usd_per_day), peak, worst)
+    return Dip(max(0.0, worst - first_eval_usd_per_day), peak + window - 1, worst)
 
 
 def _annual(scenario: Scenario, usd_per_day: float | None) -> float | None:
@@ -153,7 +154,8 @@ def run_summary(exp: Experiment, run_dir: Path, counts: dict[str, int], wall_tim
                 "eval_first_usd_per_year": _annual(scenario, float(e[0])),
             }
         )
-    if exp.init_from is not None and exp.score.dip_days is not None and len(cost) and len(evals):
-        d = dip(cost, float(evals["cost_usd"].iloc[0]), w, exp.score.dip_days)
-        out.update({"dip_days": exp.score.dip_days, "dip_usd_per_day": d.usd_per_day, "dip_peak_day": d.peak_day})
+    dip_days = exp.score.dip_days
+    if exp.init_from is not None and dip_days is not None and len(cost) >= w and dip_days >= w and len(evals):
+        d = dip(cost, float(evals["cost_usd"].iloc[0]), w, dip_days)
+        out.update({"dip_days": dip_days, "dip_usd_per_day": d.usd_per_day, "dip_peak_day": d.peak_day})
     return out

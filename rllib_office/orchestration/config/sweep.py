@@ -185,12 +185,18 @@ def _validate(source: str, where: str, data: dict[str, Any]) -> Experiment:
 
 
 def _where_the_command_runs(data: dict[str, Any], exp: Experiment) -> dict[str, Any]:
-    """The experiment's folders as its validation made them (absolute where the command runs):
-    each trial validates its experiment again in a working folder of its own, where an
-    experiment's relative `init_from` (`results/pretrain_cql`) or dataset folder would name
-    nothing."""
-    data = deep_merge(data, {"init_from": exp.init_from} if exp.init_from is not None else {})
-    if exp.pretrain is not None:
+    """The experiment's relative folders as its validation made them (absolute where the command
+    runs): each trial validates its experiment again in a working folder of its own, where a
+    relative `init_from` (`results/pretrain_cql`) or dataset folder would name nothing. Names
+    (a shipped pretraining, a shipped dataset) and absolute paths stay as written, so a saved
+    sweep that names none is the same as before."""
+    given = data.get("init_from")
+    if given is not None and exp.init_from != given and not Path(given).is_absolute():
+        from rllib_office.pretrained import shipped_pretraining
+
+        if shipped_pretraining(given) is None:
+            data = deep_merge(data, {"init_from": exp.init_from})
+    if exp.pretrain is not None and exp.pretrain.dataset != data["pretrain"]["dataset"]:
         data = deep_merge(data, {"pretrain": {"dataset": exp.pretrain.dataset}})
     return data
 
@@ -211,7 +217,8 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Res
         file = config_path(ref.config, EXPERIMENT_DIR, f"{source}: experiments[{i}]", "experiment", path.parent)
         exp_data = deep_merge(deep_merge(read_config(file), sweep.overrides), ref.overrides)
         exp = _validate(source, f"experiments[{i}] ({file.name})", exp_data)
-        exp_data = _where_the_command_runs(exp_data, exp)
+        if sweep.pretrain is None:  # with a pretrain stage, its checkpoint is every trial's init_from
+            exp_data = _where_the_command_runs(exp_data, exp)
         if exp.name in experiments:
             raise ConfigError(f"{source}: experiments[{i}]: experiment {exp.name!r} is listed twice")
         experiments[exp.name] = exp_data

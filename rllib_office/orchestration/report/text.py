@@ -100,9 +100,10 @@ def seed_dips(trials: list[Trial]) -> dict[str, list[dict[str, Any]]]:
 
     out: dict[str, list[dict[str, Any]]] = {}
     for t in trials:
-        if DIP_DAYS not in t.summary or not len(t.evals):
+        w, cost = int(t.summary["window_days"]), t.deployed_cost()
+        if DIP_DAYS not in t.summary or not len(t.evals) or len(cost) < w or int(t.summary[DIP_DAYS]) < w:
             continue
-        w, cost, within = int(t.summary["window_days"]), t.deployed_cost(), int(t.summary[DIP_DAYS])
+        within = int(t.summary[DIP_DAYS])
         first = float(t.evals["cost_usd"].iloc[0])
         d = dip(cost, first, w, within)
         out.setdefault(t.group, []).append(
@@ -136,9 +137,9 @@ def dip_markdown(dips: dict[str, list[dict[str, Any]]], scenario: Scenario, base
         "## The pretrained policies and the dip",
         "",
         f"Per seed: the pretrained policy's cost at its first evaluation (before any update), the dip (the "
-        f"largest trailing-window mean of the deployed cost above that, within the first {horizon['within_days']:,} "
-        f"real days; 0: never above it), the day it peaks, the worst trailing window against TOU's "
-        f"${tou:,.0f}/yr, and the data cost.",
+        f"largest mean of a whole trailing window of the deployed cost above that, of the windows ending "
+        f"within the first {horizon['within_days']:,} real days; 0: never above it), the day that window "
+        f"ends, the worst window against TOU's ${tou:,.0f}/yr, and the data cost.",
         "",
         "| controller | seed | pretrained policy $/yr | dip $/yr | peak day | worst window $/yr | worst above TOU $/yr "
         "| data cost (real days) |",
