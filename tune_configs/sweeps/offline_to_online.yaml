@@ -14,8 +14,8 @@ description: >-
   Offline-Online SAC, CQL, Cal-QL, TQC and IQL, each fine-tuned from its own algorithm's
   pretraining on the paper dataset, 5 seeds x 2,000 real days.
 expect: >-
-  Each fine-tuning at its pretrained policy's level over its first 100 days; the goal (issue:
-  offline-to-online without the dip) is one recipe with a data cost of 0 and no trailing window
+  Each fine-tuning at its pretrained policy's level over its first 100 days; the goal
+  (offline-to-online without the dip) is one recipe with a data cost of 0 and no trailing window
   above TOU in every seed, within 1% of the oracle by day 2,000. Offline-Online SAC rose above
   TOU when fine-tuning started in 3 of 5 seeds of docs/results/paper_figure.
 experiments:
