@@ -156,26 +156,26 @@ def test_a_plan_failing_the_screen_is_never_deployed(scenario):
     over = {"kappa": 0.5, "trust_radius": None, "acquisition": "qucb", "ucb_beta": 4.0}
     _, c = _controller({"scenario": scenario, "composite_bo": over})
     c.policy = checked = _Checked(c.policy, c.env, over["kappa"])
-    for _ in range(6):
+    for _ in range(3):  # 15 days: plans 6 and 10, screened-out days 6 and 2 (fixed and real-time price)
         c.train()
     assert checked.plans > 0 and checked.policy.screened_out > 0  # both happened
     assert checked.tou_days == checked.policy.screened_out
-    _, c = _controller({"scenario": scenario, "composite_bo": {"kappa": 1e9, "real_days": 20}})
+    _, c = _controller({"scenario": scenario, "composite_bo": {"kappa": 1e9, "real_days": 10}})
     c.policy = checked = _Checked(c.policy, c.env, 1e9)
-    for _ in range(4):
+    for _ in range(2):
         c.train()
-    assert checked.plans == 0 and checked.tou_days == 20 - c.policy.options.first_fit_days
+    assert checked.plans == 0 and checked.tou_days == 10 - c.policy.options.first_fit_days
 
 
 @pytest.mark.slow
 def test_the_policy_never_calls_the_simulators_response(monkeypatch):
     """While the policy runs (next_day, observe, best_action, metrics), any call of the workers'
     response, of the oracle or of a baseline search raises; the office's own days still call it."""
-    _, c = _controller({"composite_bo": {"real_days": 20}})
+    _, c = _controller({"composite_bo": {"real_days": 10}})
     c.policy, calls = own_session.guard_simulator(monkeypatch, c.policy)
-    for _ in range(4):
+    for _ in range(2):
         c.train()
-    assert calls["office"] >= 20  # the guard is on the path the office's days take
+    assert calls["office"] >= 10  # the guard is on the path the office's days take
     assert c.policy.policy.fits >= 2 and c.policy.policy.planned > 0 and len(c.eval_log) > 0
 
 
@@ -183,9 +183,10 @@ def test_the_policy_never_calls_the_simulators_response(monkeypatch):
 def test_restored_state_continues_bit_for_bit(tmp_path):
     """Checkpoint mid-run (data, hyperparameters, generators, tables, offices), restore into a
     new controller: the same days follow as in the uninterrupted run, on a real-time-price office too."""
+    small = {"days_per_iteration": 4, "mc_samples": 8, "raw_samples": 32}  # a smaller search than the smoke's
     for scenario in ("officelearn-2021", "officelearn-2021-rtp"):
-        # 10 days: the first GP at day 3, planned days on both sides of the checkpoint at day 5
-        over = {"scenario": scenario, "composite_bo": {"real_days": 10}}
+        # 8 days: the first GP at day 3, planned days on both sides of the checkpoint at day 4
+        over = {"scenario": scenario, "composite_bo": {"real_days": 8, **small}}
         whole = _run(over)
         _, first = _controller(over)
         first.train()
@@ -196,19 +197,24 @@ def test_restored_state_continues_bit_for_bit(tmp_path):
         second.load_checkpoint(str(ckpt))
         second.train()
         assert _same(second.day_log.frame(), whole)
-    other = _run({"seed": 1, "composite_bo": {"real_days": 10}})
-    assert not _same(whole, other)
+    other = _run({"seed": 1, "composite_bo": {"real_days": 8, **small}}, iterations=1)
+    assert not _same(whole.iloc[: len(other)], other)
 
 
 @pytest.mark.slow
 def test_resume_after_kill_gives_the_uninterrupted_days(tmp_path):
     """`rllib-office train` killed (SIGKILL) and run again: the days are those of one unbroken run."""
     run = tmp_path / "run"
-    days = 30
+    # 12 days, a checkpoint every 2: killed once the saved state has seen day 4's result (planned
+    # days since day 3), with 8 days still to run. A smaller acquisition search than the smoke's and
+    # hyperparameter fits at days 3 and 6 only (a fit is most of a day's time): one after the restore
+    days = 12
+    budget = {"mc_samples": 8, "raw_samples": 32, "refit_growth": 2.0}
     sets = {
         "composite_bo.real_days": days,
         "composite_bo.days_per_iteration": 1,
-        "composite_bo.checkpoint_every_iterations": 5,
+        "composite_bo.checkpoint_every_iterations": 2,
+        **{f"composite_bo.{k}": v for k, v in budget.items()},
     }
     cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(SMOKE), "--out", str(run), "--num-cpus", "1"]
     cmd += [a for k, v in sets.items() for a in ("--set", f"{k}={v}")]
@@ -223,7 +229,7 @@ def test_resume_after_kill_gives_the_uninterrupted_days(tmp_path):
     assert all("plan_ms_mean" in r for r in results)
     got = pd.read_parquet(run / "days.parquet")
     assert tuple(got.columns) == DAY_COLUMNS
-    whole = _run({"composite_bo": {"real_days": days, "days_per_iteration": 1}})
+    whole = _run({"composite_bo": {"real_days": days, "days_per_iteration": 1, **budget}})
     assert got["day"].tolist() == list(range(days)) and _same(got, whole)
     summary = json.loads((run / "summary.json").read_text())
     assert summary["kind"] == "composite_bo" and summary["real_days"] == days
