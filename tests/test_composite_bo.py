@@ -205,15 +205,15 @@ def test_restored_state_continues_bit_for_bit(tmp_path):
 def test_resume_after_kill_gives_the_uninterrupted_days(tmp_path):
     """`rllib-office train` killed (SIGKILL) and run again: the days are those of one unbroken run."""
     run = tmp_path / "run"
-    # 12 days, a checkpoint every 2: killed once the saved state has seen day 4's result (planned
-    # days since day 3), with 8 days still to run. A smaller acquisition search than the smoke's and
-    # hyperparameter fits at days 3 and 6 only (a fit is most of a day's time): one after the restore
-    days = 12
+    # 14 days, a checkpoint every 4: killed once the saved state has seen day 8's result, so it
+    # resumes from day 4 or 8, after the first fit (day 3), with a fit still to come (days 6 and 12:
+    # refit_growth 2; a fit is most of a day's time). A smaller acquisition search than the smoke's.
+    days = 14
     budget = {"mc_samples": 8, "raw_samples": 32, "refit_growth": 2.0}
     sets = {
         "composite_bo.real_days": days,
         "composite_bo.days_per_iteration": 1,
-        "composite_bo.checkpoint_every_iterations": 2,
+        "composite_bo.checkpoint_every_iterations": 4,
         **{f"composite_bo.{k}": v for k, v in budget.items()},
     }
     cmd = [sys.executable, "-m", "rllib_office.cli", "train", str(SMOKE), "--out", str(run), "--num-cpus", "1"]
