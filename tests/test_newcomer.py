@@ -305,3 +305,15 @@ def test_a_sweep_resumes_across_changed_words_but_not_changed_trials():
     reworded = load_sweep("quickstart", {"expect": "other words", "description": "x"}).model_dump(mode="json")
     regridded = load_sweep("quickstart", {"grid": {"seed": [0, 1]}}).model_dump(mode="json")
     assert _what_runs(base) == _what_runs(reworded) and _what_runs(base) != _what_runs(regridded)
+
+
+def test_a_run_resumes_across_changed_scoring_but_not_changed_days():
+    """A run interrupted before a scoring option existed (e.g. `score.dip_days`) resumes under it;
+    a changed seed is another run."""
+    from rllib_office.orchestration.config.experiment import load_experiment
+    from rllib_office.orchestration.training.train import _what_runs
+
+    base = load_experiment(ONLINE).model_dump(mode="json")
+    rescored = load_experiment(ONLINE, {"score": {"dip_days": 7, "window_days": 5}}).model_dump(mode="json")
+    reseeded = load_experiment(ONLINE, {"seed": 9}).model_dump(mode="json")
+    assert base != rescored and _what_runs(base) == _what_runs(rescored) and _what_runs(base) != _what_runs(reseeded)

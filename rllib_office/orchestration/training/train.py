@@ -185,8 +185,10 @@ def _push(loc: Any) -> None:
 
 
 def _what_runs(saved: dict[str, Any]) -> dict[str, Any]:
-    """An experiment without its fault policy, which changes no day (a resume keeps Tune's saved one)."""
-    return {k: v for k, v in saved.items() if k != "max_failures"}
+    """An experiment without what changes no day: its fault policy (a resume keeps Tune's saved
+    one) and its scoring (read from the tables once the run ends: a resumed run is scored as the
+    experiment now says)."""
+    return {k: v for k, v in saved.items() if k not in ("max_failures", "score")}
 
 
 def _bar_label(exp: Experiment) -> str:
