@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import copy
 import json
+import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +31,7 @@ import torch
 from pydantic import BaseModel, ConfigDict, Field
 
 from rllib_office.planning.config import PlanningModelConfig
+from rllib_office.planning.day_results import FITS, TRACKED_ERROR
 from rllib_office.planning.fit import _train, office_of, prediction_errors
 from rllib_office.planning.model import METADATA_FILE, PlanningModel
 from rllib_office.sim.office import Office
@@ -125,6 +128,18 @@ class OnlineEnsemble:
         if self.ensemble is None:
             return n >= self.config.first_fit_days
         return n - self.fitted_days >= self.config.refit_every_days
+
+    def add_outcome(self, outcome: Mapping[str, Any]) -> list[ErrorRecord]:
+        """One real day from the office's outcome of it (a day loop's `observe`): its points, mean
+        demand and tariff profile (0 where the office has one tariff)."""
+        points = np.asarray(outcome["points"], np.float64)[None, :]
+        demand = np.asarray(outcome["demand_wh"], np.float64)[None, :]
+        return self.add(points, demand, np.array([int(outcome.get("profile", 0))]))
+
+    def metrics(self) -> dict[str, float]:
+        """Its fits and its tracked error ($/day; NaN before any day is scored), as results."""
+        err = self.tracked_error
+        return {FITS: float(self.fits), TRACKED_ERROR: math.nan if err is None else float(err)}
 
     def add(self, points: np.ndarray, demand_wh: np.ndarray, profiles: np.ndarray | None = None) -> list[ErrorRecord]:
         """Real days (points, mean demand, the index of each day's tariff in the office's catalogue:

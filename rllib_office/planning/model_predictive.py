@@ -303,9 +303,7 @@ class ModelPredictivePolicy:
         else:
             self.stale[key] = self.stale.get(key, 0) + 1
         self.days += 1
-        points = np.asarray(outcome["points"], np.float64)[None, :]
-        demand = np.asarray(outcome["demand_wh"], np.float64)[None, :]
-        self.online.add(points, demand, np.array([int(outcome.get("profile", 0))]))
+        self.online.add_outcome(outcome)
 
     def best_action(self, obs: np.ndarray) -> np.ndarray:
         """The members' mean plan for the day's tariff, screened (TOU's action before the first fit)."""
@@ -318,10 +316,8 @@ class ModelPredictivePolicy:
         return a if self.bound(a, tariff) <= 0 else self.fallback(tariff)[0]
 
     def metrics(self) -> dict[str, float]:
-        err = self.online.tracked_error
         return {
-            FITS: float(self.online.fits),
-            TRACKED_ERROR: math.nan if err is None else float(err),
+            **self.online.metrics(),
             **plan_time_metrics(self.plan_ms),
             SCREENED_OUT: float(self.screened_out),
             PLANNED: float(self.planned),

@@ -35,7 +35,7 @@ import numpy as np
 
 from rllib_office.control.controller import Deploy
 from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
-from rllib_office.planning.day_results import FITS, SCREENED_OUT, TRACKED_ERROR
+from rllib_office.planning.day_results import SCREENED_OUT
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, ScreenRule
 from rllib_office.rl.policy import deterministic_actions, trained_policy_module
@@ -134,19 +134,15 @@ class ScreenedPolicy:
             raise RuntimeError("no day is open")
         self._open = None
         self.days += 1
-        points = np.asarray(outcome["points"], np.float64)[None, :]
-        demand = np.asarray(outcome["demand_wh"], np.float64)[None, :]
-        self.online.add(points, demand, np.array([int(outcome.get("profile", 0))]))
+        self.online.add_outcome(outcome)
 
     def best_action(self, obs: np.ndarray) -> np.ndarray:
         """The screen's choice (before the first fit, the policy's action): the evaluation deploys it."""
         return self.choose(obs).action
 
     def metrics(self) -> dict[str, float]:
-        err = self.online.tracked_error
         return {
-            FITS: float(self.online.fits),
-            TRACKED_ERROR: math.nan if err is None else float(err),
+            **self.online.metrics(),
             SCREENED_OUT: float(self.screened_out),
             UNSCREENED_DAYS: float(self.unscreened),
         }
