@@ -25,6 +25,12 @@ class PlanningModelConfig(BaseModel):
     hidden: int = Field(ge=1)
     layers: int = Field(ge=1)
     activation: Literal["relu", "tanh", "elu", "silu"]
+    # What the network reads of a day's points (planning/model.py, `model_inputs`): the points;
+    # their ranks within the day (the order the 2021 workers respond to, docs/simulator.md); or
+    # both side by side. The default is for models saved before the field existed (all points).
+    inputs: Literal["points", "ranks", "points_and_ranks"] = Field(
+        default="points", description="the network's inputs: points | ranks | points_and_ranks"
+    )
     lr: float = Field(gt=0, allow_inf_nan=False)
     weight_decay: float = Field(ge=0, allow_inf_nan=False)
     max_epochs: int = Field(ge=1)

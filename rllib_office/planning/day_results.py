@@ -14,6 +14,8 @@ PLAN_MS, PLAN_MS_MEAN = "plan_ms", "plan_ms_mean"
 FITS, TRACKED_ERROR = "ensemble_fits", "ensemble_tracked_usd_per_day_mae"
 # Days whose plan failed the screen, and days planned at all.
 SCREENED_OUT, PLANNED = "screened_out_days", "planned_days"
+# model_predictive's probes deployed (its `probe` option).
+PROBES = "probe_days"
 
 
 def plan_time_metrics(plan_ms: list[float]) -> dict[str, float]:

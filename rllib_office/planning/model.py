@@ -30,6 +30,22 @@ _ACTIVATIONS = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "silu": nn.SiLU
 _STATS = ("x_mean", "x_std", "y_mean", "y_std", "y_min", "y_max")
 
 
+def model_inputs(points: torch.Tensor, inputs: str) -> torch.Tensor:
+    """The network's inputs of points (N, 10): the points, their ranks within the day (0 for the
+    lowest, ties to the earlier hour, as the 2021 workers break them; scaled to [0, 1]), or both.
+    The ranks change only where two hours' points cross, so a model of them is piecewise constant
+    in the points: the office's bill moves in the same steps (docs/method.md)."""
+    if inputs == "points":
+        return points
+    order = torch.argsort(points.float(), dim=1, stable=True)  # float32 in every path: one order of near ties
+    ranks = torch.argsort(order, dim=1, stable=True).to(points.dtype) / (HOURS - 1)
+    return ranks if inputs == "ranks" else torch.cat([points, ranks], dim=1)
+
+
+def input_size(inputs: str) -> int:
+    return 2 * HOURS if inputs == "points_and_ranks" else HOURS
+
+
 def _std(x: np.ndarray) -> np.ndarray:
     """Per-column sd, 1 where a column is constant (it is then only centred)."""
     s = x.std(axis=0)
@@ -42,20 +58,22 @@ class PlanningModel(nn.Module):
     def __init__(self, config: PlanningModelConfig) -> None:
         super().__init__()
         self.config = config
-        sizes = [HOURS] + [config.hidden] * config.layers
+        sizes = [input_size(config.inputs)] + [config.hidden] * config.layers
         layers: list[nn.Module] = []
         for a, b in zip(sizes[:-1], sizes[1:], strict=True):
             layers += [nn.Linear(a, b), _ACTIVATIONS[config.activation]()]
         self.net = nn.Sequential(*layers, nn.Linear(sizes[-1], HOURS))
         for name in _STATS:  # identity until `set_statistics`; saved with the weights
-            self.register_buffer(name, torch.ones(HOURS) if name.endswith(("std", "max")) else torch.zeros(HOURS))
+            size = sizes[0] if name.startswith("x_") else HOURS
+            self.register_buffer(name, torch.ones(size) if name.endswith(("std", "max")) else torch.zeros(size))
         self.report: dict[str, Any] = {}
 
     def set_statistics(self, points: np.ndarray, demand_wh: np.ndarray) -> None:
-        """Standardization and clipping range from the training days."""
+        """Standardization (of the network's inputs) and clipping range from the training days."""
+        x = self.inputs(torch.as_tensor(np.asarray(points, np.float64))).numpy()
         stats = {
-            "x_mean": points.mean(0),
-            "x_std": _std(points),
+            "x_mean": x.mean(0),
+            "x_std": _std(x),
             "y_mean": demand_wh.mean(0),
             "y_std": _std(demand_wh),
             "y_min": demand_wh.min(0),
@@ -64,9 +82,13 @@ class PlanningModel(nn.Module):
         for name, value in stats.items():
             getattr(self, name).copy_(torch.as_tensor(value, dtype=torch.float32))
 
+    def inputs(self, points: torch.Tensor) -> torch.Tensor:
+        """The network's inputs of the points (`model_inputs` of the config's `inputs`)."""
+        return model_inputs(points, self.config.inputs)
+
     def normalized(self, points: torch.Tensor) -> torch.Tensor:
         """The network's output: standardized demand (the training loss is taken here)."""
-        return self.net((points - self.x_mean) / self.x_std)
+        return self.net((self.inputs(points) - self.x_mean) / self.x_std)
 
     def target(self, demand_wh: torch.Tensor) -> torch.Tensor:
         return (demand_wh - self.y_mean) / self.y_std

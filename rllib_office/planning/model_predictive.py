@@ -46,11 +46,13 @@ from rllib_office.planning.day_results import (  # noqa: F401 (result keys, read
     PLAN_MS,
     PLAN_MS_MEAN,
     PLANNED,
+    PROBES,
     SCREENED_OUT,
     TRACKED_ERROR,
     plan_time_metrics,
 )
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
+from rllib_office.planning.model import model_inputs
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_DETERMINISTIC, DEPLOYED_TOU, ScreenRule
 from rllib_office.sim.baselines import tou_action
@@ -96,6 +98,10 @@ class ModelPredictivePolicy:
         self.deployed: list[np.ndarray] = []  # every action deployed (best_seen starts from one of them)
         self.best_billed: dict[bytes, tuple[float, np.ndarray]] = {}  # tariff -> least bill, its action
         self.stale: dict[bytes, int] = {}  # tariff -> its days since its bill last beat the anchor's
+        self.billed: list[tuple[bytes, float]] = []  # each deployed day's tariff and bill (the probes' budget)
+        self.last_probe_day: int | None = None
+        self.probes_since_gain = 0  # probes since a bill last beat its tariff's anchor (the interval's backoff)
+        self.probes = 0
         self._open_tariff: np.ndarray | None = None
         self.days = 0
         self.screened_out = 0
@@ -141,8 +147,10 @@ class ModelPredictivePolicy:
         """Each member's demand (K, N, 10) in Wh: PlanningModel.forward (standardize, the MLP,
         unstandardize, clip to the training days' range), all members at once in float64."""
         layers, st = self._members()
-        act = _ACTIVATIONS[self.online.config.member.activation]
-        h = (np.atleast_2d(points)[None] - st["x_mean"]) / st["x_std"]
+        member = self.online.config.member
+        act = _ACTIVATIONS[member.activation]
+        x = model_inputs(torch.from_numpy(np.atleast_2d(np.asarray(points, np.float64))), member.inputs).numpy()
+        h = (x[None] - st["x_mean"]) / st["x_std"]
         for j, (w, b) in enumerate(layers):
             h = h @ w.transpose(0, 2, 1) + b[:, None, :]
             if j < len(layers) - 1:
@@ -185,17 +193,28 @@ class ModelPredictivePolicy:
 
         return f
 
-    def plan(self, tariff: np.ndarray, rule: str, member: int | None, seed: int, start: np.ndarray) -> np.ndarray:
+    def plan(
+        self,
+        tariff: np.ndarray,
+        rule: str,
+        member: int | None,
+        seed: int,
+        start: np.ndarray,
+        whole_box: bool = False,
+        sigma0: float | None = None,
+    ) -> np.ndarray:
         """cmaes.CMA's best of `cma_generations` x `cma_popsize` candidates (and its mean) for the
-        objective (member k's bill, or the exploration rule's over all members)."""
+        objective (member k's bill, or the exploration rule's over all members); within the trust
+        radius of `start` unless `whole_box` (a probe's; `sigma0`: its initial step, else cma_sigma0)."""
         o = self.options
         f = self._objective(rule, member, tariff)
         x0 = np.clip(start, -_INSIDE, _INSIDE)
         bounds = BOUNDS
-        radius = self.radius(tariff)
+        radius = None if whole_box else self.radius(tariff)
         if radius is not None:  # the plan stays within the trust radius of its start, hour by hour
             bounds = np.stack([np.maximum(-1.0, x0 - radius), np.minimum(1.0, x0 + radius)], axis=1)
-        sigma = o.cma_sigma0 if radius is None else min(o.cma_sigma0, radius)
+        sigma = sigma0 or o.cma_sigma0
+        sigma = sigma if radius is None else min(sigma, radius)
         # A candidate outside the box is clipped to it (n_max_resampling=0: no rejection sampling).
         cma = cmaes.CMA(
             mean=x0, sigma=sigma, bounds=bounds, seed=seed, population_size=o.cma_popsize, n_max_resampling=0
@@ -254,9 +273,13 @@ class ModelPredictivePolicy:
             if tariff.tobytes() not in self.best_billed:  # a tariff's first day: the prior's action as it is
                 return self._deploy(tariff, Deploy(self.prior_action(tariff), "prior"))
             return self._deploy(tariff, Deploy(np.clip(self.anchor(tariff) + noise, -1.0, 1.0), "explore"))
+        t0 = time.perf_counter()  # the day's plan: a probe's, and the plan's where no probe is deployed
+        probe = self.probe(tariff)
+        if probe is not None:
+            self.plan_ms.append(1000.0 * (time.perf_counter() - t0))
+            return self._deploy(tariff, probe)
         member = int(self.rng.integers(self.options.members)) if self.options.exploration == "thompson" else None
         seed = int(self.rng.integers(2**31))
-        t0 = time.perf_counter()
         start = self._start(tariff)
         a = self.plan(tariff, self.options.exploration, member, seed, start)
         role, _ = self.screen.choose(np.array([self.bound(a, tariff)]), math.inf)
@@ -273,6 +296,49 @@ class ModelPredictivePolicy:
             fallback, why = self.fallback(tariff)
             return self._deploy(tariff, Deploy(fallback, why, member))
         return self._deploy(tariff, Deploy(a, "plan" if role == DEPLOYED_CANDIDATE else "mean_plan", member))
+
+    def probe_affordable(self, tariff: np.ndarray) -> bool:
+        """The probes' budget (`probe`): the trailing window's mean bill, with today billed at the
+        worst day the office has billed so far, stays `margin_usd` below the members' lowest
+        estimate of TOU's bill of the window's days (TOU's points are never deployed here, so their
+        bill is the members'; their lowest is the pessimistic side for a budget)."""
+        o = self.options.probe
+        past = self.billed[len(self.billed) - (o.window_days - 1) :] if o.window_days > 1 else []
+        keys = [key for key, _ in past] + [tariff.tobytes()]
+        tou = {}
+        for key in dict.fromkeys(keys):
+            g = np.frombuffer(key, np.float64)
+            tou[key] = float(self.member_bills(self.tou_action(g)[None, :], g).min())
+        worst = max(cost for _, cost in self.billed)
+        mean_bill = (sum(cost for _, cost in past) + worst) / len(keys)
+        return mean_bill <= float(np.mean([tou[key] for key in keys])) - o.margin_usd
+
+    def probe(self, tariff: np.ndarray) -> Deploy | None:
+        """A probe day's deploy (role `probe`), or None: at most one in `every_days` days (times
+        `backoff` for each probe since a bill last beat the anchor's), when the budget affords it;
+        the plan over the whole box of one Thompson-drawn member's bill (from the anchor or a random
+        start), deployed where that member bills it `gain_usd` below the anchor's billed cost and it
+        passes the screen against TOU's points (a plan that fails the screen is never deployed)."""
+        o = self.options.probe
+        best = self.best_billed.get(tariff.tobytes())
+        if o is None or best is None:
+            return None
+        interval = o.every_days * o.backoff**self.probes_since_gain
+        if self.last_probe_day is not None and self.days - self.last_probe_day < interval:
+            return None
+        if not self.probe_affordable(tariff):
+            return None
+        member, seed = int(self.rng.integers(self.options.members)), int(self.rng.integers(2**31))
+        start = self.anchor(tariff) if o.start == "anchor" else np.random.default_rng(seed).uniform(-1.0, 1.0, HOURS)
+        a = self.plan(tariff, "thompson", member, seed, start, True, o.sigma0)
+        if self.member_bills(a[None, :], tariff)[member, 0] > best[0] - o.gain_usd or self.bound(a, tariff) > 0:
+            return None
+        self.last_probe_day, self.probes, self.probes_since_gain = (
+            self.days,
+            self.probes + 1,
+            self.probes_since_gain + 1,
+        )
+        return Deploy(a, "probe", member)
 
     def fallback(self, tariff: np.ndarray) -> tuple[np.ndarray, str]:
         """What a day deploys when no plan passes, and its role: with a prior, the anchor if the
@@ -297,7 +363,9 @@ class ModelPredictivePolicy:
         self._open, action = None, self._open.action
         key = self._open_tariff.tobytes()
         cost = float(outcome["cost_usd"])
+        self.billed.append((key, cost))
         if key not in self.best_billed or cost < self.best_billed[key][0]:
+            self.probes_since_gain = 0 if key in self.best_billed else self.probes_since_gain
             self.best_billed[key] = (cost, np.asarray(action, np.float64).copy())
             self.stale[key] = 0
         else:
@@ -321,6 +389,7 @@ class ModelPredictivePolicy:
             **plan_time_metrics(self.plan_ms),
             SCREENED_OUT: float(self.screened_out),
             PLANNED: float(self.planned),
+            PROBES: float(self.probes),
         }
 
     # -- state -----------------------------------------------------------------------------------

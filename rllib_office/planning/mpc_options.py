@@ -8,6 +8,7 @@ from typing import Any, Literal
 
 from pydantic import Field, field_validator
 
+from rllib_office.config_files import ConfigModel
 from rllib_office.control.schedule import DayRunSchedule
 
 # How a day's plan explores (docs/method.md, "Model-predictive control"):
@@ -15,6 +16,39 @@ from rllib_office.control.schedule import DayRunSchedule
 # optimism: the members' mean bill minus optimism_beta times their sd (optimism under uncertainty);
 # mean: the members' mean bill (greedy: no exploration beyond the ensemble's own disagreement).
 Exploration = Literal["thompson", "optimism", "mean"]
+
+
+class ProbeOptions(ConfigModel):
+    """Conservative probes (docs/method.md, "Probes"): on some days, a plan over the whole box
+    for one Thompson-drawn member, deployed only where that member says it bills below the
+    anchor, it passes the screen against TOU's points, and the trailing window's bill would stay
+    below TOU's even if the probe billed the worst day the office has billed."""
+
+    every_days: int = Field(ge=1, description="at most one probe day in this many real days")
+    window_days: int = Field(
+        ge=1, description="the budget's trailing window (days): the score's window keeps the data cost at 0"
+    )
+    margin_usd: float = Field(
+        ge=0, allow_inf_nan=False,
+        description="$/day the window's mean, with the probe billed at the worst day so far, must stay below "
+        "the members' lowest estimate of TOU's bill of those days",
+    )  # fmt: skip
+    gain_usd: float = Field(
+        allow_inf_nan=False,
+        description="$ the drawn member's bill of the probe must be below the anchor's billed cost (negative: a "
+        "probe it bills up to that much above the anchor's)",
+    )  # fmt: skip
+    sigma0: float = Field(
+        gt=0, le=2, allow_inf_nan=False,
+        description="CMA-ES's initial step of a probe's plan (action units), over the whole box",
+    )  # fmt: skip
+    start: Literal["anchor", "random"] = Field(
+        description="CMA-ES's mean for a probe's plan: the anchor, or a uniform draw in the box (seeded per day)"
+    )
+    backoff: float = Field(
+        ge=1, le=10, allow_inf_nan=False,
+        description="every_days times this for each probe since a bill last beat the anchor's (1: a fixed interval)",
+    )  # fmt: skip
 
 
 class ModelPredictiveOptions(DayRunSchedule):
@@ -65,6 +99,10 @@ class ModelPredictiveOptions(DayRunSchedule):
     screen_anchor: bool = Field(
         description="also screen a plan against the anchor's points (the least-billed deployed day of the tariff): "
         "deployed only if the members' bound of its bill minus the anchor's is <= 0 too",
+    )
+
+    probe: ProbeOptions | None = Field(
+        description="conservative probes beyond the trust radius (ProbeOptions); null: none"
     )
 
     @field_validator("prior")

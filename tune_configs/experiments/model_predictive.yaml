@@ -37,5 +37,6 @@ model_predictive:
   trust_patience_days: 20
   prior: null                   # a pretrained SAC bundle whose action per tariff is the prior (null: TOU's action)
   screen_anchor: false          # true: a plan must also pass the screen against the least-billed day's points
+  probe: null                   # conservative probes beyond the trust radius (model_predictive_prior_probe.yaml); null: none
 score:
   window_days: 100              # trailing window of the data cost and of the final cost (as SAC's)

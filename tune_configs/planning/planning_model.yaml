@@ -8,6 +8,7 @@ heldout_days: 256               # of those days, held out to pick the epoch with
 hidden: 32                      # units per hidden layer
 layers: 4                       # hidden layers
 activation: relu
+inputs: points                  # the network reads the points (ranks: their order in the day; points_and_ranks: both)
 lr: 1.0e-3                      # Adam
 weight_decay: 1.0e-3            # the L2 weight (Adam's weight_decay adds weight_decay * w to the gradient)
 max_epochs: 10000

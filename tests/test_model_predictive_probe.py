@@ -1,0 +1,187 @@
+"""Conservative probes and rank inputs (model_predictive.probe, planning inputs: ranks): a probe
+day is deployed only where the budget affords it, the drawn member bills it below the anchor and
+it passes the screen against TOU's points; probes are at most one in `every_days`; a rank model
+reads only the order of the day's points; the state with probes restores bit for bit; bad
+options fail in one line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from rllib_office.errors import ConfigError
+from rllib_office.orchestration.config.experiment import load_experiment
+from rllib_office.planning.config import load_planning_config
+from rllib_office.planning.model import PlanningModel, model_inputs
+from rllib_office.planning.model_predictive import model_predictive_controller
+from rllib_office.planning.screen import ScreenRule
+from rllib_office.sim.baselines import tou_action
+from rllib_office.sim.scenario import HOURS
+
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "tune_configs" / "experiments"
+PRIOR_SMOKE = EXPERIMENTS / "model_predictive_prior_smoke.yaml"
+PROBE = {"every_days": 3, "window_days": 100, "margin_usd": 2.0, "gain_usd": 0.0, "sigma0": 0.5, "start": "anchor",
+         "backoff": 1.0}  # fmt: skip
+
+
+def _controller(probe: dict | None = None, **more):
+    from rllib_office.rl.prior import prior_actions
+
+    over = {"model_predictive": {"real_days": 60, "probe": {**PROBE, **(probe or {})}, **more}}
+    exp = load_experiment(PRIOR_SMOKE, over)
+    m = exp.model_predictive
+    return exp, model_predictive_controller(
+        m, exp.model_predictive_ensemble(), exp, exp.seed, prior_actions(m.prior, exp.office)
+    )
+
+
+class _Probes:
+    """The policy seen from outside: on each day after the first fit, whether the budget affords
+    a probe (recomputed here from the bills the office sent and the members' TOU bills), and for
+    each probe day the screen and the drawn member's bill against the anchor's."""
+
+    def __init__(self, policy, env) -> None:
+        self.policy, self.env = policy, env
+        self.bills: list[tuple[np.ndarray, float]] = []  # each day's tariff and bill, as the office sent them
+        self.probe_days: list[int] = []
+        self.refused = 0  # days after the first fit the budget did not afford
+        self._tariff: np.ndarray | None = None
+
+    def _affordable(self, g: np.ndarray) -> bool:
+        o, p = self.policy.options.probe, self.policy
+        days = self.bills[-(o.window_days - 1) :] + [(g, None)]
+        tou = [float(p.member_bills(tou_action(self.env.scenario, t)[None, :], t).min()) for t, _ in days]
+        worst = max(c for _, c in self.bills)
+        return (sum(c for _, c in days[:-1]) + worst) / len(days) <= np.mean(tou) - o.margin_usd
+
+    def next_day(self, obs):
+        g = self.env.day_tariff()
+        g = np.asarray(self.env.scenario.tariff if g is None else g, np.float64)
+        p = self.policy
+        affordable = p.online.ensemble is not None and self._affordable(g)
+        self.refused += int(p.online.ensemble is not None and not affordable)
+        anchor_bill = p.best_billed[g.tobytes()][0] if g.tobytes() in p.best_billed else None
+        d = p.next_day(obs)
+        if d.role == "probe":
+            assert affordable, "a probe the budget did not afford"
+            assert not self.probe_days or len(self.bills) - self.probe_days[-1] >= p.options.probe.every_days
+            bills = p.member_bills(np.stack([d.action, tou_action(self.env.scenario, g)]), g)
+            assert ScreenRule(1, p.options.kappa).bounds(bills[:, :1], bills[:, 1])[0] <= 0, (
+                "a probe failing the screen"
+            )
+            assert bills[d.trial, 0] <= anchor_bill - p.options.probe.gain_usd, (
+                "a probe the member bills above the anchor"
+            )
+            self.probe_days.append(len(self.bills))
+        self._tariff = g
+        return d
+
+    def observe(self, outcome):
+        self.bills.append((self._tariff, float(outcome["cost_usd"])))
+        return self.policy.observe(outcome)
+
+    def __getattr__(self, name):
+        return getattr(self.policy, name)
+
+
+@pytest.mark.slow
+def test_a_probe_is_deployed_only_where_the_budget_the_member_and_the_screen_allow():
+    """End to end on the loop: probes happen, each affordable, each passing the screen, each
+    below the anchor for its member, at most one in every_days; the budget refuses some days."""
+    _, c = _controller({"margin_usd": 12.0})
+    c.policy = seen = _Probes(c.policy, c.env)
+    while len(c.day_log) < 60:
+        c.train()
+    assert len(seen.probe_days) > 0 and seen.policy.probes == len(seen.probe_days)
+    assert seen.refused > 0  # the budget binds on this run: a break of it shows
+    assert seen.policy.metrics()["probe_days"] == len(seen.probe_days)
+    # The same run with every probe's plan failing the screen (the other days' plans as before):
+    # no probe is deployed.
+    _, c = _controller({"margin_usd": 12.0})
+    policy, probe = c.policy, c.policy.probe
+
+    def failing_probe(tariff):
+        policy.bound = lambda action, tariff: np.inf
+        try:
+            return probe(tariff)
+        finally:
+            del policy.bound
+
+    policy.probe = failing_probe
+    while len(c.day_log) < 60:
+        c.train()
+    assert policy.probes == 0 and policy.planned > 0
+
+
+def test_without_probes_no_day_is_a_probe():
+    exp = load_experiment(PRIOR_SMOKE, {"model_predictive": {"real_days": 30}})
+    assert exp.model_predictive.probe is None
+    from rllib_office.rl.prior import prior_actions
+
+    m = exp.model_predictive
+    c = model_predictive_controller(
+        m, exp.model_predictive_ensemble(), exp, exp.seed, prior_actions(m.prior, exp.office)
+    )
+    while len(c.day_log) < 30:
+        c.train()
+    assert c.policy.probes == 0
+
+
+def test_a_restored_policy_with_probes_continues_bit_for_bit(tmp_path):
+    _, whole = _controller()
+    while len(whole.day_log) < 60:
+        whole.train()
+    assert whole.policy.probes > 0
+    _, first = _controller()
+    for _ in range(5):
+        first.train()
+    first.save_checkpoint(str(tmp_path))
+    _, second = _controller()
+    second.load_checkpoint(str(tmp_path))
+    while len(second.day_log) < 60:
+        second.train()
+    a, b = second.day_log.frame(), whole.day_log.frame()
+    assert a["cost_usd"].tolist() == b["cost_usd"].tolist()
+    assert all(np.array_equal(x, y) for x, y in zip(a["points"], b["points"], strict=True))
+
+
+def test_ranks_are_the_order_of_the_days_points_ties_to_the_earlier_hour():
+    p = torch.tensor([[3.0, 1.0, 1.0, 9.0, 0.0, 5.0, 5.0, 2.0, 8.0, 7.0]], dtype=torch.float64)
+    ranks = model_inputs(p, "ranks")[0].numpy() * (HOURS - 1)
+    assert ranks.tolist() == [4, 1, 2, 9, 0, 5, 6, 3, 8, 7]
+    both = model_inputs(p, "points_and_ranks")
+    assert both.shape == (1, 2 * HOURS) and torch.equal(both[:, :HOURS], p)
+    assert torch.equal(model_inputs(p, "points"), p)
+
+
+def test_a_rank_model_reads_only_the_order_of_the_points():
+    """Two days with the same order of points get the same predicted demand from a rank model
+    (not from a points model); its statistics are of the ranks."""
+    rng = np.random.default_rng(0)
+    points = rng.uniform(0, 10, (50, HOURS))
+    demand = rng.uniform(20, 150, (50, HOURS))
+    same_order = 0.5 * points + 1.0  # every day's order kept
+    for inputs, equal in (("ranks", True), ("points", False)):
+        model = PlanningModel(load_planning_config("ensemble_member", {"inputs": inputs}))
+        model.set_statistics(points, demand)
+        a, b = model.predict(points), model.predict(same_order)
+        assert np.allclose(a, b) == equal, inputs
+
+
+@pytest.mark.parametrize(
+    "overrides, field",
+    [
+        ({"model_predictive": {"probe": {**PROBE, "every_days": 0}}}, "model_predictive.probe.every_days"),
+        ({"model_predictive": {"probe": {**PROBE, "sigma0": 3.0}}}, "model_predictive.probe.sigma0"),
+        ({"model_predictive": {"probe": {**PROBE, "margin": 1.0}}}, "model_predictive.probe.margin"),
+        ({"model_predictive": {"probe": {"every_days": 5}}}, "model_predictive.probe.window_days"),
+        ({"model_predictive": {"model_overrides": {"inputs": "rank"}}}, "inputs"),
+    ],
+)
+def test_bad_probe_options_fail_in_one_line(overrides, field):
+    with pytest.raises(ConfigError) as exc:
+        load_experiment(PRIOR_SMOKE, overrides).model_predictive_ensemble()
+    assert field in str(exc.value) and "\n" not in str(exc.value)
