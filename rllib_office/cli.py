@@ -579,6 +579,9 @@ def bench_advise_cmd(
     experiment: str = typer.Option("cmaes", "--experiment", "-e", help="A day-by-day experiment name or YAML."),
     set_: list[str] = typer.Option([], "--set", help="Override a field: --set scenario=paper"),
     days: int = typer.Option(1000, help="Days of meter log before the timed advice."),
+    keep: Path | None = typer.Option(
+        None, "--keep", help="Keep the state folder and its log here (KEEP/state, KEEP/day_log.csv)."
+    ),
 ) -> None:
     """Seconds of one day's advice with a long meter log (in process, and as the command)."""
     from rllib_office.config_files import parse_sets
@@ -588,7 +591,9 @@ def bench_advise_cmd(
 
     exp = load_experiment(experiment, parse_sets(set_))
     check_advisable(exp)
-    r = bench_advise(exp, days)
+    if keep is not None and keep.exists():
+        raise ConfigError(f"--keep: {keep} exists; name a new folder")
+    r = bench_advise(exp, days, keep)
     typer.echo(
         f"{r.kind} on {r.scenario}, {r.log_days} days of log: advice {r.in_process_s:.2f} s in process "
         f"({r.in_process_cpu_s:.2f} s CPU), {r.command_s:.2f} s as `rllib-office advise` in a fresh Python "

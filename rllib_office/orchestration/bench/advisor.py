@@ -5,12 +5,15 @@ the points are those its protocol run deploys (the same controller and seed; the
 equal them, tests/test_advisor.py), exported by control.meter_export. Then the office logs one
 more day (the advice's points) and one advice is timed: reading the whole log (`days` + 1 rows),
 loading the state, replaying the new day and advising, in this process (`in_process_s`) and as
-the command a building runs (`command_s`, a fresh Python: imports included).
+the command a building runs (`command_s`, a fresh Python: imports included). With `keep`, the
+state folder and its log stay there (to profile the command on them: `python -X importtime -m
+rllib_office advise KEEP/state --log KEEP/day_log.csv`).
 """
 
 from __future__ import annotations
 
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -38,7 +41,7 @@ class AdviseBench:
     command_cpu_s: float
 
 
-def bench_advise(exp: Experiment, days: int = 1000) -> AdviseBench:
+def bench_advise(exp: Experiment, days: int = 1000, keep: Path | None = None) -> AdviseBench:
     from rllib_office.orchestration.training.controllers import build_controller
     from rllib_office.orchestration.training.resolve import resolve
 
@@ -70,6 +73,10 @@ def bench_advise(exp: Experiment, days: int = 1000) -> AdviseBench:
         start, child = time.perf_counter(), _children_cpu()
         subprocess.run(cmd, check=True, capture_output=True)
         command, command_cpu = time.perf_counter() - start, _children_cpu() - child
+        if keep is not None:
+            keep.mkdir(parents=True, exist_ok=True)
+            shutil.copytree(folder, keep / folder.name)
+            shutil.copy2(log, keep / log.name)
     return AdviseBench(exp.kind, exp.office.name, days + 1, in_process, in_process_cpu, command, command_cpu)
 
 
