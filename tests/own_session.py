@@ -1,4 +1,5 @@
-"""Training subprocesses of the kill-and-resume tests, each in a session of its own.
+"""Subprocesses of the tests, each in a session of its own: the kill-and-resume tests' training
+runs, and the advisor's command in a fresh Python (`advise_in_fresh_python`).
 
 A run starts Ray (raylet, GCS, workers), and Ray's raylet signals process groups when it cleans
 workers up. A child left in pytest's own process group shares it with pytest, so a group-wide
@@ -13,6 +14,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -43,6 +45,33 @@ def run(cmd: list[str], env: dict[str, str], timeout: float) -> subprocess.Compl
         kill(proc)
         raise
     return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+
+
+def advise_in_fresh_python(args: list[str], timeout: float = 300) -> tuple[list[str], set[str], bool]:
+    """`rllib-office advise ARGS` in a fresh Python, as the console script runs it (runpy of the
+    package's __main__): its stdout lines, the modules it loaded, and whether Ray was started. A
+    failed command fails the test with its stderr's tail."""
+    code = (
+        "import json, runpy, sys\n"
+        f"sys.argv = ['rllib-office', 'advise', *{[str(a) for a in args]!r}]\n"
+        "try:\n"
+        "    runpy.run_module('rllib_office', run_name='__main__')\n"
+        "except SystemExit as exc:\n"
+        "    assert not exc.code, exc.code\n"
+        "loaded = sorted(sys.modules)\n"
+        "started = 'ray' in sys.modules and sys.modules['ray'].is_initialized()\n"
+        "print(json.dumps({'modules': loaded, 'ray_started': started}))\n"
+    )
+    out = run([sys.executable, "-c", code], dict(os.environ), timeout)
+    assert out.returncode == 0, out.stderr[-2000:]
+    *lines, last = out.stdout.strip().splitlines()
+    loaded = json.loads(last)
+    return lines, set(loaded["modules"]), bool(loaded["ray_started"])
+
+
+def loaded_of(modules: set[str], packages: tuple[str, ...]) -> list[str]:
+    """The modules of `packages` (each package or any of its submodules) among `modules`."""
+    return sorted(m for m in modules if any(m == p or m.startswith(p + ".") for p in packages))
 
 
 # The kill tests keep every checkpoint. Tune 2.60 deletes a trial's oldest kept checkpoint when a

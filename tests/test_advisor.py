@@ -7,6 +7,7 @@ import signal
 from pathlib import Path
 
 import numpy as np
+import own_session
 import pandas as pd
 import pytest
 from typer.testing import CliRunner
@@ -219,25 +220,9 @@ def test_advise_command_loads_only_what_its_controller_needs(tmp_path: Path) -> 
     no Ray, torch or BoTorch (the controller needs none), no pandas (a CSV log is read with
     `csv`) and no scipy.optimize (the oracle's; TOU's points need none), which were most of its
     cold start's CPU seconds (docs/deploy.md, "How fast")."""
-    import json
-    import subprocess
-    import sys
-
     folder, log, _ = _state_with_days(tmp_path, 3)
-    code = (
-        "import json, runpy, sys\n"
-        f"sys.argv = ['rllib-office', 'advise', {str(folder)!r}, '--log', {str(log)!r}]\n"
-        "try:\n"
-        "    runpy.run_module('rllib_office', run_name='__main__')\n"
-        "except SystemExit as exc:\n"
-        "    assert not exc.code, exc.code\n"
-        "print(json.dumps(sorted(sys.modules)))\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr[-2000:]
-    assert "tomorrow's points" in out.stdout
-    loaded = set(json.loads(out.stdout.strip().splitlines()[-1]))
-    heavy = ("ray", "torch", "botorch", "pandas", "scipy.optimize")
-    found = sorted(m for m in loaded if any(m == h or m.startswith(h + ".") for h in heavy))
+    lines, loaded, _ = own_session.advise_in_fresh_python([folder, "--log", log], timeout=120)
+    assert any(line.startswith("tomorrow's points") for line in lines), lines
+    found = own_session.loaded_of(loaded, ("ray", "torch", "botorch", "pandas", "scipy.optimize"))
     assert not found, found[:10]
     assert "rllib_office.blackbox.search" in loaded  # the controller itself was loaded and ran

@@ -4,13 +4,17 @@ policy is the shipped bundle `pretrain_sac`: no training here."""
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
 import numpy as np
+import own_session
 from typer.testing import CliRunner
 
 from rllib_office.cli import app
+from rllib_office.control.meter_export import SimulatedMeter
+from rllib_office.control.meter_log import write_day_log
 from rllib_office.orchestration.advisor.advise import Advisor, run_advice
 from rllib_office.orchestration.advisor.rehearse import rehearse
 from rllib_office.orchestration.advisor.state import init_state
@@ -119,26 +123,33 @@ def test_a_missing_checkpoint_is_one_line_naming_the_field(tmp_path: Path) -> No
 def test_the_advice_loads_the_policy_without_starting_ray(tmp_path: Path) -> None:
     """`rllib-office advise` in a fresh Python on a screened-policy state: RLlib's module is
     built in that process, and no Ray is started (no cluster, no workers)."""
-    import json
-    import subprocess
-    import sys
-
     init_state(tmp_path / "state", _experiment("paper"))
-    code = (
-        "import json, runpy, sys\n"
-        f"sys.argv = ['rllib-office', 'advise', {str(tmp_path / 'state')!r}, '--json']\n"
-        "try:\n"
-        "    runpy.run_module('rllib_office', run_name='__main__')\n"
-        "except SystemExit as exc:\n"
-        "    assert not exc.code, exc.code\n"
-        "import ray\n"
-        "print(json.dumps({'ray_started': ray.is_initialized(), 'rllib': 'ray.rllib' in sys.modules}))\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
-    advice, loaded = (json.loads(line) for line in out.stdout.strip().splitlines()[-2:])
-    assert advice["role"] == "unscreened"
-    assert loaded == {"ray_started": False, "rllib": True}
+    lines, loaded, ray_started = own_session.advise_in_fresh_python([tmp_path / "state", "--json"])
+    assert json.loads(lines[-1])["role"] == "unscreened"
+    assert "ray.rllib" in loaded and not ray_started
+
+
+def test_a_later_evening_advises_without_loading_rllib(tmp_path: Path) -> None:
+    """The policy's action of each tariff is kept in the state the first time its network is
+    loaded: on the paper's office (one fixed tariff) the second evening's `rllib-office advise`,
+    in a fresh Python, accepts the day and advises without importing Ray or RLlib, and its
+    advice is the bundle's deterministic action and what the same state advises in process."""
+    folder, log = tmp_path / "state", tmp_path / "log.csv"
+    exp = _experiment("paper")
+    init_state(folder, exp)
+    meter = SimulatedMeter({"scenario": "paper"}, exp.seed)
+    logged = meter.deploy(np.asarray(run_advice(folder, None, None).points))  # the first evening: no day yet
+    write_day_log(logged, log)
+    logged = logged.plus(meter.deploy(np.asarray(run_advice(folder, log, None).points)))  # day 0 accepted
+    write_day_log(logged, log)
+    lines, loaded, _ = own_session.advise_in_fresh_python([folder, "--log", log, "--json"])
+    assert not own_session.loaded_of(loaded, ("ray",)), own_session.loaded_of(loaded, ("ray",))[:10]
+    advice = json.loads(lines[-1])
+    assert advice["new_days"] == 1 and advice["day"] == 2 and advice["role"] == "unscreened"
+    office = exp.office
+    np.testing.assert_allclose(advice["points"], _bundle_points(office.tariff, office.points_max), atol=1e-4)
+    again = run_advice(folder, None, None)  # the same state, in this process
+    assert (again.points, again.role) == (advice["points"], advice["role"])
 
 
 def test_the_advisors_days_are_the_protocols(tmp_path: Path) -> None:

@@ -19,15 +19,27 @@ Each day, with g the day's tariff (the observation's price part):
   demand): the action is deployed if it passes (role `policy`), else TOU's points (role
   `screened_out`): an action that fails is never deployed.
 The ensemble (`planning.ensemble.OnlineEnsemble`) learns from the days deployed, as the
-model-predictive planner's does. `best_action` (the evaluation's) is the same choice. The state
-pickles without the network (the checkpoint is read again, its sha256 checked for a bundle), so a
-restored run deploys exactly the days an uninterrupted one would.
+model-predictive planner's does. `best_action` (the evaluation's) is the same choice.
+
+The policy's deterministic action is kept per observation (its float32 bytes) in the policy's
+state: on an office whose observation is the day's price alone its tariffs are finite (one fixed
+tariff, or the catalogue's profiles), and the first time the network is loaded every catalogue
+tariff's action is computed, each as the one-row call a day makes, so the same bits. The network
+(RLlib's module, so RLlib itself) is loaded only on an observation not kept: a restored state on
+such an office advises without importing RLlib. An office that observes more than prices
+(`prev_demand`, `round_day`) keeps nothing: every day is a new observation. The kept actions
+are those of the checkpoint as it was read (`checkpoint_identity`): a checkpoint changed since
+drops them. The state pickles without the network (the checkpoint is read again when needed, its
+sha256 checked for a bundle), so a restored run deploys exactly the days an uninterrupted one would.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
+import os
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -35,10 +47,11 @@ import numpy as np
 
 from rllib_office.control.controller import Deploy
 from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
+from rllib_office.errors import ConfigError
 from rllib_office.planning.day_results import SCREENED_OUT
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, ScreenRule
-from rllib_office.rl.policy import deterministic_actions, trained_policy_module
+from rllib_office.pretrained.bundle import BUNDLE_FILE, is_bundle
 from rllib_office.rl.screened_policy_options import ScreenedPolicyOptions
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.env import OfficeEnv
@@ -48,6 +61,24 @@ from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario, price_part
 # Deploy.role of a day (the module doc)
 UNSCREENED, FIRST_DAYS_TOU, POLICY, SCREENED_OUT_ROLE = "unscreened", "first_days_tou", "policy", "screened_out"
 UNSCREENED_DAYS = "unscreened_days"  # result key beside the screen's
+
+
+def checkpoint_identity(checkpoint: str | Path) -> str:
+    """What the kept actions were computed from, read without loading it: a bundle's bundle.json
+    (it names the weights' sha256, checked on every load), else every file of the algorithm
+    checkpoint by relative path, size and modification time."""
+    path = Path(checkpoint)
+    digest = hashlib.sha256()
+    if is_bundle(path):
+        digest.update((path / BUNDLE_FILE).read_bytes())
+        return digest.hexdigest()
+    for root, dirs, files in os.walk(path):
+        dirs.sort()
+        for name in sorted(files):
+            f = Path(root) / name
+            st = f.stat()
+            digest.update(f"{f.relative_to(path)}\0{st.st_size}\0{st.st_mtime_ns}\n".encode())
+    return digest.hexdigest()
 
 
 class ScreenedPolicy:
@@ -61,14 +92,21 @@ class ScreenedPolicy:
         checkpoint: str,
         networks: tuple[list[int], str],
         spaces: tuple[gym.spaces.Box, gym.spaces.Box],
+        field: str = "init_from",
     ) -> None:
         """`checkpoint`: the bundle or algorithm checkpoint (a local path); `networks`: its run's
-        hidden sizes and activation; `spaces`: the office's observation and action spaces."""
+        hidden sizes and activation; `spaces`: the office's observation and action spaces;
+        `field`: what a checkpoint whose networks do not take them is reported against."""
         self.options = options
         self.scenario = scenario
         self.checkpoint = checkpoint
         self.networks = networks
         self.spaces = spaces
+        self.field = field
+        # the policy's deterministic action per observation (float32 bytes), of the checkpoint
+        # `_kept_of` identifies (the module doc); nothing kept where the observation is more than prices
+        self._kept: dict[bytes, np.ndarray] = {}
+        self._kept_of: str | None = None
         self.online = OnlineEnsemble(ensemble)
         self.screen = ScreenRule(candidates=1, kappa=options.kappa)
         self.days = 0
@@ -79,14 +117,52 @@ class ScreenedPolicy:
 
     def _load(self) -> None:
         self.office = Office(self.scenario)  # bills predicted demand only (Office.outcome), never the workers
-        hidden, activation = self.networks
-        self.module = trained_policy_module(self.checkpoint, *self.spaces, hidden, activation)
+        self._module: Any = None  # the network, loaded on the first observation not kept
+        self._checked = False  # whether the kept actions were checked against the checkpoint in this process
+
+    @property
+    def module(self) -> Any:
+        """The policy's RLModule (`rl.policy.trained_policy_module`: RLlib and torch, no Ray)."""
+        if self._module is None:
+            from rllib_office.rl.policy import PolicyMismatch, trained_policy_module
+
+            hidden, activation = self.networks
+            try:
+                self._module = trained_policy_module(self.checkpoint, *self.spaces, hidden, activation)
+            except PolicyMismatch as exc:
+                raise ConfigError(f"{self.field}: {exc}") from None
+        return self._module
+
+    @property
+    def keeps_actions(self) -> bool:
+        """Whether the office's observations are finitely many (the day's price alone)."""
+        return tuple(self.scenario.observation) == ("price",)
 
     # -- the pieces ----------------------------------------------------------------------------
-    def action(self, obs: np.ndarray) -> np.ndarray:
-        """The policy's deterministic action for the day's observation, in the action box."""
-        a = deterministic_actions(self.module, np.asarray(obs, np.float32))[0]
+    def _network_action(self, obs: np.ndarray) -> np.ndarray:
+        from rllib_office.rl.policy import deterministic_actions
+
+        a = deterministic_actions(self.module, obs)[0]
         return np.clip(np.asarray(a, np.float64), -1.0, 1.0)
+
+    def action(self, obs: np.ndarray) -> np.ndarray:
+        """The policy's deterministic action for the day's observation, in the action box: the kept
+        one, else the network's (loaded now, and every catalogue tariff's action kept with it)."""
+        obs = np.asarray(obs, np.float32)
+        if not self.keeps_actions:
+            return self._network_action(obs)
+        if not self._checked:
+            identity = checkpoint_identity(self.checkpoint)
+            if identity != self._kept_of:
+                self._kept, self._kept_of = {}, identity
+            self._checked = True
+        a = self._kept.get(obs.tobytes())
+        if a is None:
+            for row in [obs, *np.asarray(self.scenario.tariff_catalogue, np.float32)]:
+                if row.tobytes() not in self._kept:
+                    self._kept[row.tobytes()] = self._network_action(row)
+            a = self._kept[obs.tobytes()]
+        return a.copy()
 
     def member_bills(self, actions: np.ndarray, tariff: np.ndarray) -> np.ndarray:
         """Each member's predicted bill (K, N) of actions (N, 10) under the day's tariff."""
@@ -153,13 +229,13 @@ class ScreenedPolicy:
             raise RuntimeError("a day is open: checkpoint between days only")
         state = self.__dict__.copy()
         state["online"] = (self.online.config, self.online.get_state())
-        state.pop("office")
-        state.pop("module")
+        for attr in ("office", "_module", "_checked"):
+            state.pop(attr)
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         config, ensemble = state.pop("online")
-        self.__dict__.update(state)
+        self.__dict__.update({"field": "init_from", "_kept": {}, "_kept_of": None, **state})
         self.online = OnlineEnsemble(config)
         self.online.set_state(ensemble)
         self._load()
@@ -172,10 +248,11 @@ def screened_policy_controller(
     seed: int,
     checkpoint: str,
     networks: tuple[list[int], str],
+    field: str = "init_from",
 ) -> DayLoop:
     """The suite's day loop running the screened policy on the office (its tables, evaluations,
     checkpoints). A checkpoint whose networks do not take the office's observation is a
-    `rl.policy.PolicyMismatch`."""
+    ConfigError naming `field`, when the network is first loaded (the first day's action)."""
     o = options
     schedule = DayLoopSchedule(
         days_per_iteration=o.days_per_iteration, eval_every_days=o.eval_every_days, eval_days=o.eval_days
@@ -184,5 +261,5 @@ def screened_policy_controller(
     env = OfficeEnv(**kwargs)
     spaces = (env.observation_space, env.action_space)
     env.close()
-    policy = ScreenedPolicy(options, ensemble, office.office, checkpoint, networks, spaces)
+    policy = ScreenedPolicy(options, ensemble, office.office, checkpoint, networks, spaces, field)
     return DayLoop(policy, kwargs, seed, schedule)

@@ -65,22 +65,17 @@ def _composite_bo(run: ResolvedExperiment) -> Controller:
 
 def _screened_policy(run: ResolvedExperiment) -> Controller:
     """A trained policy's deterministic days through the model screen (rllib_office.rl.screened_policy:
-    RLlib's module and torch, no Ray started)."""
-    from rllib_office.errors import ConfigError
+    RLlib's module, loaded on the first day it is needed, and torch; no Ray started)."""
     from rllib_office.orchestration.training.resolve import local_checkpoint, trained_networks
-    from rllib_office.rl.policy import PolicyMismatch
     from rllib_office.rl.screened_policy import screened_policy_controller
 
     exp = run.experiment
     field = f"experiment {exp.name!r}: init_from"
     networks = trained_networks(exp, field)
     checkpoint = str(local_checkpoint(run.init_checkpoint))
-    try:
-        return screened_policy_controller(
-            exp.screened_policy, exp.screened_policy_ensemble(), exp, exp.seed, checkpoint, networks
-        )
-    except PolicyMismatch as exc:
-        raise ConfigError(f"{field}: {exc}") from None
+    return screened_policy_controller(
+        exp.screened_policy, exp.screened_policy_ensemble(), exp, exp.seed, checkpoint, networks, field
+    )
 
 
 def _data_days_scores(exp: Experiment, scenario: Scenario, tou_usd_per_day: float) -> dict[str, Any]:
