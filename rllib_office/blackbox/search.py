@@ -33,9 +33,12 @@ import optuna
 from optuna.distributions import FloatDistribution
 
 from rllib_office.blackbox.options import BlackBoxKind, BlackBoxRun
+from rllib_office.cma import import_cmaes
 from rllib_office.control.controller import Deploy
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.scenario import HOURS
+
+import_cmaes()  # before Optuna's CmaEsSampler imports it (lazily, when it first samples): without scipy.stats
 
 # One parameter per hour: the env's action a in [-1, 1] (points = points_max / 2 (a + 1)).
 PARAMS = tuple(f"a{h:02d}" for h in range(HOURS))

@@ -32,13 +32,13 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
-import cmaes
 import numpy as np
 import torch
 
+from rllib_office.cma import import_cmaes
 from rllib_office.control.controller import Deploy
 from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
 from rllib_office.planning.day_results import (  # noqa: F401 (result keys, read by tests and reports)
@@ -78,15 +78,18 @@ class ModelPredictivePolicy:
         ensemble: EnsembleConfig,
         scenario: Scenario,
         seed: int,
-        prior: np.ndarray | None = None,
+        prior: np.ndarray | Callable[[], np.ndarray] | None = None,
     ) -> None:
+        """`prior`: the prior's action of each catalogue row (profiles, 10), computed offline from a
+        pretrained bundle (rl.prior.prior_actions), or a function that computes it, called the first
+        day it is needed (the table is then kept in the state: a restored policy never calls it);
+        None: TOU's action is the prior."""
         self.options = options
-        # The prior's action of each catalogue row (profiles, 10), computed offline from a pretrained
-        # bundle (rl.prior.prior_actions); None: TOU's action is the prior.
-        self.prior = None if prior is None else np.asarray(prior, np.float64)
-        if self.prior is not None and self.prior.shape != scenario.tariff_catalogue.shape:
-            raise ValueError(f"prior: one action per tariff {scenario.tariff_catalogue.shape} (got {self.prior.shape})")
         self.scenario = scenario
+        self._prior_source = prior if callable(prior) else None
+        self._prior_table: np.ndarray | None = None
+        if prior is not None and not callable(prior):
+            self._set_prior(prior)
         self.seed = seed
         self.online = OnlineEnsemble(ensemble)
         self.office = Office(scenario)  # bills predicted demand only (Office.outcome), never the workers
@@ -103,6 +106,23 @@ class ModelPredictivePolicy:
         self.plan_ms: list[float] = []
         self._open: Deploy | None = None
 
+    def _set_prior(self, table: np.ndarray) -> None:
+        table = np.asarray(table, np.float64)
+        if table.shape != self.scenario.tariff_catalogue.shape:
+            raise ValueError(f"prior: one action per tariff {self.scenario.tariff_catalogue.shape} (got {table.shape})")
+        self._prior_table, self._prior_source = table, None
+
+    @property
+    def has_prior(self) -> bool:
+        return self._prior_table is not None or self._prior_source is not None
+
+    @property
+    def prior(self) -> np.ndarray | None:
+        """The prior's table (computed now if it was given as a function), None without a prior."""
+        if self._prior_source is not None:
+            self._set_prior(self._prior_source())
+        return self._prior_table
+
     # -- the pieces ----------------------------------------------------------------------------
     def tou_action(self, tariff: np.ndarray) -> np.ndarray:
         return np.asarray(tou_action(self.scenario, tariff), np.float64)
@@ -110,7 +130,7 @@ class ModelPredictivePolicy:
     def prior_action(self, tariff: np.ndarray) -> np.ndarray:
         """The prior's action of the day's tariff (its catalogue row's), TOU's without a prior or
         for a tariff the catalogue does not hold."""
-        if self.prior is None:
+        if not self.has_prior:
             return self.tou_action(tariff)
         same = np.flatnonzero((self.scenario.tariff_catalogue == tariff).all(axis=1))
         return self.prior[same[0]].copy() if len(same) else self.tou_action(tariff)
@@ -197,7 +217,7 @@ class ModelPredictivePolicy:
             bounds = np.stack([np.maximum(-1.0, x0 - radius), np.minimum(1.0, x0 + radius)], axis=1)
         sigma = o.cma_sigma0 if radius is None else min(o.cma_sigma0, radius)
         # A candidate outside the box is clipped to it (n_max_resampling=0: no rejection sampling).
-        cma = cmaes.CMA(
+        cma = import_cmaes().CMA(
             mean=x0, sigma=sigma, bounds=bounds, seed=seed, population_size=o.cma_popsize, n_max_resampling=0
         )
         best_x, best_f = x0, float(f(x0[None, :])[0])
@@ -249,7 +269,7 @@ class ModelPredictivePolicy:
         tou = self.tou_action(tariff)
         if self.online.ensemble is None:
             noise = self.rng.normal(0.0, self.options.first_days_sigma, HOURS)
-            if self.prior is None:
+            if not self.has_prior:
                 return self._deploy(tariff, Deploy(np.clip(tou + noise, -1.0, 1.0), "explore"))
             if tariff.tobytes() not in self.best_billed:  # a tariff's first day: the prior's action as it is
                 return self._deploy(tariff, Deploy(self.prior_action(tariff), "prior"))
@@ -277,7 +297,7 @@ class ModelPredictivePolicy:
     def fallback(self, tariff: np.ndarray) -> tuple[np.ndarray, str]:
         """What a day deploys when no plan passes, and its role: with a prior, the anchor if the
         screen says it beats TOU's points (`tou_bound` <= 0); else TOU's action."""
-        if self.prior is not None:
+        if self.has_prior:
             anchor = self.anchor(tariff)
             if self.tou_bound(anchor, tariff) <= 0:
                 return anchor, "anchor"
@@ -310,7 +330,7 @@ class ModelPredictivePolicy:
         tariff = price_part(self.scenario, obs)
         tou = self.tou_action(tariff)
         if self.online.ensemble is None:
-            return self.anchor(tariff) if self.prior is not None else tou
+            return self.anchor(tariff) if self.has_prior else tou
         seed = int(np.random.default_rng([self.seed, _BEST_STREAM, self.days]).integers(2**31))
         a = self.plan(tariff, "mean", None, seed, self._start(tariff))
         return a if self.bound(a, tariff) <= 0 else self.fallback(tariff)[0]
@@ -329,12 +349,15 @@ class ModelPredictivePolicy:
             raise RuntimeError("a day is open: checkpoint between days only")
         state = self.__dict__.copy()
         state["online"] = (self.online.config, self.online.get_state())
+        state["_prior_table"], state["_prior_source"] = self.prior, None  # the table, never the function
         state.pop("office")
         state.pop("_stacked", None)
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         config, ensemble = state.pop("online")
+        if "prior" in state:  # a state pickled when the table was a plain attribute
+            state["_prior_table"], state["_prior_source"] = state.pop("prior"), None
         self.__dict__.update(state)
         self.online = OnlineEnsemble(config)
         self.online.set_state(ensemble)
@@ -346,10 +369,11 @@ def model_predictive_controller(
     ensemble: EnsembleConfig,
     office: OfficeChoice,
     seed: int,
-    prior: np.ndarray | None = None,
+    prior: np.ndarray | Callable[[], np.ndarray] | None = None,
 ) -> DayLoop:
     """The suite's day loop running the policy on the office (its tables, evaluations, checkpoints);
-    `prior`: the prior's action table (rl.prior.prior_actions of `options.prior`), None for TOU's."""
+    `prior`: the prior's action table (rl.prior.prior_actions of `options.prior`) or a function
+    that computes it (`ModelPredictivePolicy`), None for TOU's."""
     o = options
     schedule = DayLoopSchedule(
         days_per_iteration=o.days_per_iteration, eval_every_days=o.eval_every_days, eval_days=o.eval_days

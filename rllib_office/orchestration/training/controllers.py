@@ -8,6 +8,7 @@ the experiment schema (`config.experiment.NEEDS`, whose keys a test holds equal 
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -48,11 +49,17 @@ def _model_predictive(run: ResolvedExperiment) -> Controller:
 
     exp = run.experiment
     prior = None
-    if exp.model_predictive.prior is not None:  # the pretrained policy's action per tariff (RLlib, in rl/)
-        from rllib_office.rl.prior import prior_actions
-
-        prior = prior_actions(exp.model_predictive.prior, exp.office)
+    if exp.model_predictive.prior is not None:  # the pretrained policy's action per tariff, made the first day
+        prior = functools.partial(_prior_table, exp.model_predictive.prior, exp.office)
     return model_predictive_controller(exp.model_predictive, exp.model_predictive_ensemble(), exp, exp.seed, prior)
+
+
+def _prior_table(bundle: str, scenario: Scenario) -> Any:
+    """rl.prior.prior_actions (RLlib, in rl/), imported only when the table is made: a restored
+    policy keeps its table, and its process never loads RLlib."""
+    from rllib_office.rl.prior import prior_actions
+
+    return prior_actions(bundle, scenario)
 
 
 def _composite_bo(run: ResolvedExperiment) -> Controller:
