@@ -67,9 +67,11 @@ def test_model_predictive_advisor_refits_as_the_protocol(tmp_path: Path) -> None
     assert advice.bill.low <= advice.bill.mean <= advice.bill.high
 
 
-def _state_with_days(tmp_path: Path, days: int, scenario: str = OFFICE) -> tuple[Path, Path, MeterDays]:
-    """A state folder with `days` accepted days of a random-search advisor, and their log."""
-    exp = load_experiment("random_search", {"scenario": scenario})
+def _state_with_days(
+    tmp_path: Path, days: int, scenario: str = OFFICE, kind: str = "random_search"
+) -> tuple[Path, Path, MeterDays]:
+    """A state folder with `days` accepted days of a black-box advisor (random search), and their log."""
+    exp = load_experiment(kind, {"scenario": scenario})
     folder, log = tmp_path / "state", tmp_path / "day_log.csv"
     init_state(folder, exp)
     meter = SimulatedMeter({"scenario": scenario}, exp.seed)
@@ -215,14 +217,16 @@ def test_the_documented_example_log_is_accepted(tmp_path: Path) -> None:
     assert '"new_days": 5' in result.stdout and Advisor(folder).days.dates[-1] == "2025-01-10"
 
 
-def test_advise_command_loads_only_what_its_controller_needs(tmp_path: Path) -> None:
-    """`rllib-office advise` in a fresh Python, on a random-search state: the day's command loads
-    no Ray, torch or BoTorch (the controller needs none), no pandas (a CSV log is read with
-    `csv`) and no scipy.optimize (the oracle's; TOU's points need none), which were most of its
-    cold start's CPU seconds (docs/deploy.md, "How fast")."""
-    folder, log, _ = _state_with_days(tmp_path, 3)
+@pytest.mark.parametrize("kind", ["random_search", "cmaes"])
+def test_advise_command_loads_only_what_its_controller_needs(tmp_path: Path, kind: str) -> None:
+    """`rllib-office advise` in a fresh Python, on a random-search or a CMA-ES state: the day's
+    command loads no Ray, torch or BoTorch (the controller needs none), no pandas (a CSV log is
+    read with `csv`), no scipy.optimize (the oracle's; TOU's points need none) and no scipy.stats
+    (the cmaes package's, for variants the suite never runs: rllib_office.cma), which were most of
+    its cold start's CPU seconds (docs/deploy.md, "How fast")."""
+    folder, log, _ = _state_with_days(tmp_path, 3, kind=kind)
     lines, loaded, _ = own_session.advise_in_fresh_python([folder, "--log", log], timeout=120)
     assert any(line.startswith("tomorrow's points") for line in lines), lines
-    found = own_session.loaded_of(loaded, ("ray", "torch", "botorch", "pandas", "scipy.optimize"))
+    found = own_session.loaded_of(loaded, ("ray", "torch", "botorch", "pandas", "scipy.optimize", "scipy.stats"))
     assert not found, found[:10]
     assert "rllib_office.blackbox.search" in loaded  # the controller itself was loaded and ran

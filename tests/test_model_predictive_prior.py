@@ -200,3 +200,35 @@ def test_a_restored_prior_policy_continues_bit_for_bit(tmp_path):
     assert all(np.array_equal(x, y) for x, y in zip(a["points"], b["points"], strict=True))
     assert second.policy.stale == whole.policy.stale
     assert [c for c, _ in second.policy.best_billed.values()] == [c for c, _ in whole.policy.best_billed.values()]
+
+
+def test_a_later_evening_advises_without_loading_rllib(tmp_path):
+    """The prior's table is made the first day it is needed and kept in the advisor's state: an
+    evening after the first fit, `rllib-office advise` in a fresh Python accepts the day and plans
+    (cmaes loaded, without scipy.stats: rllib_office.cma) without importing Ray or RLlib, to the
+    advice the same state gives in process."""
+    from own_session import advise_in_fresh_python, loaded_of
+
+    from rllib_office.control.meter_export import SimulatedMeter
+    from rllib_office.control.meter_log import MeterDays, write_day_log
+    from rllib_office.orchestration.advisor.advise import run_advice
+    from rllib_office.orchestration.advisor.state import init_state
+
+    exp = load_experiment(PRIOR_SMOKE, {"scenario": "paper"})
+    folder, log = tmp_path / "state", tmp_path / "log.csv"
+    init_state(folder, exp)
+    meter, logged = SimulatedMeter({"scenario": "paper"}, exp.seed), MeterDays.empty()
+    advice = run_advice(folder, None, None)
+    for _ in range(exp.model_predictive.first_fit_days):  # then the fitted ensemble plans
+        logged = logged.plus(meter.deploy(np.asarray(advice.points)))
+        write_day_log(logged, log)
+        advice = run_advice(folder, log, None)
+    write_day_log(logged.plus(meter.deploy(np.asarray(advice.points))), log)  # a planned day, then the evening
+    lines, loaded, _ = advise_in_fresh_python([folder, "--log", log, "--json"])
+    assert not loaded_of(loaded, ("ray", "scipy.stats")), loaded_of(loaded, ("ray", "scipy.stats"))[:10]
+    assert "cmaes" in loaded and "torch" in loaded
+    fresh = json.loads(lines[-1])
+    assert fresh["new_days"] == 1 and advice.role in ("plan", "mean_plan", "anchor", "tou")
+    assert fresh["role"] in ("plan", "mean_plan", "anchor", "tou") and fresh["bill"]["source"].startswith("ensemble")
+    again = run_advice(folder, None, None)
+    assert (again.points, again.role) == (fresh["points"], fresh["role"])

@@ -169,3 +169,25 @@ def test_the_advisors_days_are_the_protocols(tmp_path: Path) -> None:
     assert (np.stack(advisor["points"]) == np.stack(protocol["points"])).all()
     pd.testing.assert_frame_equal(advisor.drop(columns="points"), protocol.drop(columns="points"), check_exact=True)
     assert Advisor(tmp_path / "state").loop.policy.online.fits == 2
+
+
+def test_the_kept_actions_are_dropped_when_the_checkpoint_changes(tmp_path: Path) -> None:
+    """A restored policy acts from its kept actions without loading the network, unless the
+    checkpoint it read them from changed since (here its bundle.json rewritten): then the network
+    is loaded again, and its action is the same."""
+    import pickle
+
+    shutil.copytree(BUNDLE, tmp_path / "bundle")
+    exp = load_experiment("screened_policy", {"scenario": "paper", "init_from": str(tmp_path / "bundle")})
+    loop = build_controller(resolve(exp))
+    loop.deploy_day()  # loads the network, keeps the tariff's action
+    obs = loop.env.observation()
+    kept = pickle.dumps(loop.policy)
+    restored = pickle.loads(kept)
+    a = restored.action(obs)
+    assert restored._module is None  # acted from the kept action
+    meta = tmp_path / "bundle" / "bundle.json"
+    meta.write_text(meta.read_text() + "\n")
+    changed = pickle.loads(kept)
+    np.testing.assert_array_equal(changed.action(obs), a)
+    assert changed._module is not None  # the checkpoint changed: the network was loaded again
