@@ -8,6 +8,7 @@ the experiment schema (`config.experiment.NEEDS`, whose keys a test holds equal 
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -48,11 +49,17 @@ def _model_predictive(run: ResolvedExperiment) -> Controller:
 
     exp = run.experiment
     prior = None
-    if exp.model_predictive.prior is not None:  # the pretrained policy's action per tariff (RLlib, in rl/)
-        from rllib_office.rl.prior import prior_actions
-
-        prior = prior_actions(exp.model_predictive.prior, exp.office)
+    if exp.model_predictive.prior is not None:  # the pretrained policy's action per tariff, made the first day
+        prior = functools.partial(_prior_table, exp.model_predictive.prior, exp.office)
     return model_predictive_controller(exp.model_predictive, exp.model_predictive_ensemble(), exp, exp.seed, prior)
+
+
+def _prior_table(bundle: str, scenario: Scenario) -> Any:
+    """rl.prior.prior_actions (RLlib, in rl/), imported only when the table is made: a restored
+    policy keeps its table, and its process never loads RLlib."""
+    from rllib_office.rl.prior import prior_actions
+
+    return prior_actions(bundle, scenario)
 
 
 def _composite_bo(run: ResolvedExperiment) -> Controller:
@@ -65,22 +72,17 @@ def _composite_bo(run: ResolvedExperiment) -> Controller:
 
 def _screened_policy(run: ResolvedExperiment) -> Controller:
     """A trained policy's deterministic days through the model screen (rllib_office.rl.screened_policy:
-    RLlib's module and torch, no Ray started)."""
-    from rllib_office.errors import ConfigError
+    RLlib's module, loaded on the first day it is needed, and torch; no Ray started)."""
     from rllib_office.orchestration.training.resolve import local_checkpoint, trained_networks
-    from rllib_office.rl.policy import PolicyMismatch
     from rllib_office.rl.screened_policy import screened_policy_controller
 
     exp = run.experiment
     field = f"experiment {exp.name!r}: init_from"
     networks = trained_networks(exp, field)
     checkpoint = str(local_checkpoint(run.init_checkpoint))
-    try:
-        return screened_policy_controller(
-            exp.screened_policy, exp.screened_policy_ensemble(), exp, exp.seed, checkpoint, networks
-        )
-    except PolicyMismatch as exc:
-        raise ConfigError(f"{field}: {exc}") from None
+    return screened_policy_controller(
+        exp.screened_policy, exp.screened_policy_ensemble(), exp, exp.seed, checkpoint, networks, field
+    )
 
 
 def _data_days_scores(exp: Experiment, scenario: Scenario, tou_usd_per_day: float) -> dict[str, Any]:
