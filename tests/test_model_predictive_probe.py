@@ -185,3 +185,28 @@ def test_bad_probe_options_fail_in_one_line(overrides, field):
     with pytest.raises(ConfigError) as exc:
         load_experiment(PRIOR_SMOKE, overrides).model_predictive_ensemble()
     assert field in str(exc.value) and "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize("bundle, above", [("pretrain_sac_rtp", 0), ("pretrain_sac", 8)])
+def test_the_rtp_prior_bills_below_tou_on_every_price_profile(bundle, above):
+    """The shipped rtp bundle's action (the rtp prior of model_predictive_prior_probe_rtp.yaml)
+    bills below TOU's points on each of the catalogue's 20 profiles; the paper bundle's does not."""
+    from rllib_office.pretrained import shipped_pretraining
+    from rllib_office.rl.prior import prior_actions
+    from rllib_office.sim.office import Office
+    from rllib_office.sim.scenario import load_scenario
+
+    scenario = load_scenario("officelearn-2021-rtp")
+    office, table = Office(scenario), prior_actions(shipped_pretraining(bundle), scenario)
+
+    def bill(action, g):
+        points = office.points_from_action(np.asarray(action, np.float64)[None, :])
+        return float(office.outcome(points, office.mean_demand(points), g[None, :]).cost_usd[0])
+
+    worse = [
+        i for i, g in enumerate(scenario.tariff_catalogue) if bill(table[i], g) >= bill(tou_action(scenario, g), g)
+    ]
+    assert len(worse) == above, worse
+    assert load_experiment("model_predictive_prior_probe_rtp").model_predictive.prior == str(
+        shipped_pretraining("pretrain_sac_rtp")
+    )
