@@ -210,3 +210,22 @@ def test_the_rtp_prior_bills_below_tou_on_every_price_profile(bundle, above):
     assert load_experiment("model_predictive_prior_probe_rtp").model_predictive.prior == str(
         shipped_pretraining("pretrain_sac_rtp")
     )
+
+
+def test_the_probe_smoke_runs_through_the_registry_with_rank_members():
+    """The smoke experiment, built as `rllib-office train` builds it: rank members, probes counted
+    in its results, every real day deployed once."""
+    from rllib_office.orchestration.training.controllers import build_controller
+    from rllib_office.orchestration.training.resolve import resolve
+
+    exp = load_experiment(EXPERIMENTS / "model_predictive_prior_probe_smoke.yaml")
+    controller = build_controller(resolve(exp))
+    try:
+        while len(controller.day_log) < exp.model_predictive.real_days:
+            result = controller.train()
+        policy = controller.policy
+        assert policy.online.config.member.inputs == "ranks" and policy.options.probe.every_days == 3
+        assert result["probe_days"] == policy.probes > 0
+        assert controller.day_log.frame()["day"].tolist() == list(range(exp.model_predictive.real_days))
+    finally:
+        controller.stop()
