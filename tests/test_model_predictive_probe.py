@@ -229,3 +229,48 @@ def test_the_probe_smoke_runs_through_the_registry_with_rank_members():
         assert controller.day_log.frame()["day"].tolist() == list(range(exp.model_predictive.real_days))
     finally:
         controller.stop()
+
+
+@pytest.mark.slow
+def test_a_least_seen_hour_probe_moves_only_the_hour_whose_demand_varied_least():
+    """probe.plan: least_seen_hour: each probe is the anchor with one hour's action redrawn, the
+    hour whose demand spanned the smallest range over the days so far; it passes the screen
+    against TOU's points and the budget, with no gain asked of a member."""
+    _, c = _controller({"plan": "least_seen_hour", "margin_usd": 12.0})
+    policy, next_day, seen = c.policy, c.policy.next_day, []
+
+    def checked(obs):
+        g = np.asarray(c.env.scenario.tariff, np.float64)
+        anchor = policy.anchor(g)
+        d = policy.online.demand
+        hour = int(np.argmin(d.max(axis=0) - d.min(axis=0))) if len(d) else None
+        affordable = policy.online.ensemble is not None and policy.probe_affordable(g)
+        deploy = next_day(obs)
+        if deploy.role == "probe":
+            assert affordable
+            moved = np.flatnonzero(deploy.action != anchor)
+            assert moved.tolist() in ([hour], []), (moved, hour)
+            bills = policy.member_bills(np.stack([deploy.action, tou_action(c.env.scenario, g)]), g)
+            assert ScreenRule(1, policy.options.kappa).bounds(bills[:, :1], bills[:, 1])[0] <= 0
+            seen.append(hour)
+        return deploy
+
+    policy.next_day = checked
+    while len(c.day_log) < 60:
+        c.train()
+    assert len(seen) > 0 and policy.probes == len(seen)
+    # With every probe failing the screen, none is deployed.
+    _, c = _controller({"plan": "least_seen_hour", "margin_usd": 12.0})
+    policy, probe = c.policy, c.policy.probe
+
+    def failing_probe(tariff):
+        policy.bound = lambda action, tariff: np.inf
+        try:
+            return probe(tariff)
+        finally:
+            del policy.bound
+
+    policy.probe = failing_probe
+    while len(c.day_log) < 60:
+        c.train()
+    assert policy.probes == 0 and policy.planned > 0

@@ -336,9 +336,11 @@ class ModelPredictivePolicy:
     def probe(self, tariff: np.ndarray) -> Deploy | None:
         """A probe day's deploy (role `probe`), or None: at most one in `every_days` days (times
         `backoff` for each probe since a bill last beat the anchor's), when the budget affords it;
-        the plan over the whole box of one Thompson-drawn member's bill (from the anchor or a random
-        start), deployed where that member bills it `gain_usd` below the anchor's billed cost and it
-        passes the screen against TOU's points (a plan that fails the screen is never deployed)."""
+        `plan: thompson`: the plan over the whole box of one Thompson-drawn member's bill (from the
+        anchor or a random start), deployed where that member bills it `gain_usd` below the anchor's
+        billed cost; `least_seen_hour`: the anchor with one hour redrawn (`least_seen_hour`). Either is
+        deployed only where it passes the screen against TOU's points (a plan that fails the screen is
+        never deployed)."""
         o = self.options.probe
         best = self.best_billed.get(tariff.tobytes())
         if o is None or best is None:
@@ -349,16 +351,32 @@ class ModelPredictivePolicy:
         if not self.probe_affordable(tariff):
             return None
         member, seed = int(self.rng.integers(self.options.members)), int(self.rng.integers(2**31))
-        start = self.anchor(tariff) if o.start == "anchor" else np.random.default_rng(seed).uniform(-1.0, 1.0, HOURS)
-        a = self.plan(tariff, "thompson", member, seed, start, True, o.sigma0)
-        if self.member_bills(a[None, :], tariff)[member, 0] > best[0] - o.gain_usd or self.bound(a, tariff) > 0:
-            return None
+        if o.plan == "least_seen_hour":
+            # The anchor with the hour whose demand varied least over the days so far set to a
+            # seeded draw: what no member can propose (a constant hour is a constant output).
+            a = self.anchor(tariff)
+            a[self.least_seen_hour()] = np.random.default_rng(seed).uniform(-1.0, 1.0)
+            if self.bound(a, tariff) > 0:
+                return None
+        else:
+            start = self.anchor(tariff)
+            if o.start == "random":
+                start = np.random.default_rng(seed).uniform(-1.0, 1.0, HOURS)
+            a = self.plan(tariff, "thompson", member, seed, start, True, o.sigma0)
+            if self.member_bills(a[None, :], tariff)[member, 0] > best[0] - o.gain_usd or self.bound(a, tariff) > 0:
+                return None
         self.last_probe_day, self.probes, self.probes_since_gain = (
             self.days,
             self.probes + 1,
             self.probes_since_gain + 1,
         )
         return Deploy(a, "probe", member)
+
+    def least_seen_hour(self) -> int:
+        """The hour whose demand spanned the smallest range over the ensemble's days (the earlier
+        hour on ties)."""
+        d = self.online.demand
+        return int(np.argmin(d.max(axis=0) - d.min(axis=0)))
 
     def fallback(self, tariff: np.ndarray) -> tuple[np.ndarray, str]:
         """What a day deploys when no plan passes, and its role: with a prior, the anchor if the

@@ -42,6 +42,12 @@ class ProbeOptions(ConfigModel):
         gt=0, le=2, allow_inf_nan=False,
         description="CMA-ES's initial step of a probe's plan (action units), over the whole box",
     )  # fmt: skip
+    plan: Literal["thompson", "least_seen_hour"] = Field(
+        default="thompson",
+        description="a probe's plan: thompson (a member's whole-box plan, gated on its gain) or least_seen_hour "
+        "(the anchor with its least-varied hour's action drawn at random; no gain gate); the default is the plan "
+        "of runs kept before the field",
+    )
     start: Literal["anchor", "random"] = Field(
         description="CMA-ES's mean for a probe's plan: the anchor, or a uniform draw in the box (seeded per day)"
     )

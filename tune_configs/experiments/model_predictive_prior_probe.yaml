@@ -12,6 +12,7 @@ description: >-
   of TOU's even if the probe bills the worst day so far.
 model_predictive:
   probe:
+    plan: thompson              # a member's whole-box plan (least_seen_hour: the anchor with its least-varied hour redrawn)
     every_days: 5               # at most one probe day in 5
     window_days: 100            # the budget's window: the score's (score.window_days), so no trailing mean reaches TOU
     margin_usd: 2.0             # $/day the window's mean stays below TOU's, with the probe at the worst bill so far
