@@ -38,6 +38,25 @@ def _controller(probe: dict | None = None, **more):
     )
 
 
+def _assert_no_probe_fails_the_screen(probe: dict) -> None:
+    """The run of these probe options with every probe's plan given an infinite screen bound (the
+    other days' plans as before) deploys no probe."""
+    _, c = _controller(probe)
+    policy, probe_of = c.policy, c.policy.probe
+
+    def failing_probe(tariff):
+        policy.bound = lambda action, tariff: np.inf
+        try:
+            return probe_of(tariff)
+        finally:
+            del policy.bound
+
+    policy.probe = failing_probe
+    while len(c.day_log) < 60:
+        c.train()
+    assert policy.probes == 0 and policy.planned > 0
+
+
 class _Probes:
     """The policy seen from outside: on each day after the first fit, whether the budget affords
     a probe (recomputed here from the bills the office sent and the members' TOU bills), and for
@@ -100,20 +119,7 @@ def test_a_probe_is_deployed_only_where_the_budget_the_member_and_the_screen_all
     assert seen.policy.metrics()["probe_days"] == len(seen.probe_days)
     # The same run with every probe's plan failing the screen (the other days' plans as before):
     # no probe is deployed.
-    _, c = _controller({"margin_usd": 12.0})
-    policy, probe = c.policy, c.policy.probe
-
-    def failing_probe(tariff):
-        policy.bound = lambda action, tariff: np.inf
-        try:
-            return probe(tariff)
-        finally:
-            del policy.bound
-
-    policy.probe = failing_probe
-    while len(c.day_log) < 60:
-        c.train()
-    assert policy.probes == 0 and policy.planned > 0
+    _assert_no_probe_fails_the_screen({"margin_usd": 12.0})
 
 
 def test_without_probes_no_day_is_a_probe():
@@ -260,17 +266,4 @@ def test_a_least_seen_hour_probe_moves_only_the_hour_whose_demand_varied_least()
         c.train()
     assert len(seen) > 0 and policy.probes == len(seen)
     # With every probe failing the screen, none is deployed.
-    _, c = _controller({"plan": "least_seen_hour", "margin_usd": 12.0})
-    policy, probe = c.policy, c.policy.probe
-
-    def failing_probe(tariff):
-        policy.bound = lambda action, tariff: np.inf
-        try:
-            return probe(tariff)
-        finally:
-            del policy.bound
-
-    policy.probe = failing_probe
-    while len(c.day_log) < 60:
-        c.train()
-    assert policy.probes == 0 and policy.planned > 0
+    _assert_no_probe_fails_the_screen({"plan": "least_seen_hour", "margin_usd": 12.0})

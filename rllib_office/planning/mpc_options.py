@@ -19,10 +19,11 @@ Exploration = Literal["thompson", "optimism", "mean"]
 
 
 class ProbeOptions(ConfigModel):
-    """Conservative probes (docs/method.md, "Probes"): on some days, a plan over the whole box
-    for one Thompson-drawn member, deployed only where that member says it bills below the
-    anchor, it passes the screen against TOU's points, and the trailing window's bill would stay
-    below TOU's even if the probe billed the worst day the office has billed."""
+    """Conservative probes (docs/method.md, "With rank members and probes"): on some days, a plan
+    beyond the trust radius (`plan`: one Thompson-drawn member's over the whole box, deployed only
+    where that member bills it below the anchor; or the anchor with its least-varied hour redrawn),
+    deployed only where it passes the screen against TOU's points and the trailing window's bill
+    would stay below TOU's even if the probe billed the worst day the office has billed."""
 
     every_days: int = Field(ge=1, description="at most one probe day in this many real days")
     window_days: int = Field(
