@@ -26,6 +26,15 @@ class ConfigModel(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
+    def __setstate__(self, state: dict[Any, Any]) -> None:
+        """A config pickled before one of its fields existed (in a checkpoint, an advisor's state)
+        gets that field's default: a new field's default is what the code did before it (each says
+        so). A required field it lacks stays missing: that state is not this code's to read."""
+        super().__setstate__(state)
+        for name, field in type(self).model_fields.items():
+            if name not in self.__dict__ and not field.is_required():
+                self.__dict__[name] = field.get_default(call_default_factory=True, validated_data=self.__dict__)
+
 
 def config_path(name: str | Path, folder: Path, kind: str, noun: str = "name", base: Path | None = None) -> Path:
     """The one rule by which every kind of config is found: a name ending in .yaml/.yml is a

@@ -152,6 +152,28 @@ def test_a_later_evening_advises_without_loading_rllib(tmp_path: Path) -> None:
     assert (again.points, again.role) == (advice["points"], advice["role"])
 
 
+def test_an_evening_after_the_first_fit_that_refits_nothing_imports_no_torch(tmp_path: Path) -> None:
+    """After the ensemble's first fit (day 4), the evening that accepts day 5 refits nothing: a
+    fresh Python screens the kept action with the members' numpy states (prediction.StackedMembers)
+    without importing torch, Ray or RLlib, to the advice the same state gives in process."""
+    folder, log = tmp_path / "state", tmp_path / "log.csv"
+    exp = _experiment("paper")
+    init_state(folder, exp)
+    meter = SimulatedMeter({"scenario": "paper"}, exp.seed)
+    logged = meter.deploy(np.asarray(run_advice(folder, None, None).points))
+    while len(logged.points) < 5:
+        write_day_log(logged, log)
+        logged = logged.plus(meter.deploy(np.asarray(run_advice(folder, log, None).points)))
+    write_day_log(logged, log)
+    lines, loaded, _ = own_session.advise_in_fresh_python([folder, "--log", log, "--json"])
+    assert not own_session.loaded_of(loaded, ("ray", "torch")), own_session.loaded_of(loaded, ("ray", "torch"))[:10]
+    advice = json.loads(lines[-1])
+    assert advice["new_days"] == 1 and advice["role"] in ("policy", "screened_out")
+    assert advice["bill"]["source"].startswith("ensemble")
+    again = run_advice(folder, None, None)
+    assert (again.points, again.role) == (advice["points"], advice["role"])
+
+
 def test_the_advisors_days_are_the_protocols(tmp_path: Path) -> None:
     """Rehearsed through the advisor (the state saved and loaded every day, the policy's module
     read again each time), the screened policy's 8 days on the paper's office are the protocol

@@ -5,17 +5,15 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
-from rllib_office.config_files import config_path, deep_merge, read_config
+from rllib_office.config_files import ConfigModel, config_path, deep_merge, read_config
 from rllib_office.errors import validated
 from rllib_office.paths import PLANNING_CONFIG_DIR
 
 
-class PlanningModelConfig(BaseModel):
+class PlanningModelConfig(ConfigModel):
     """What the planning model is fit on, its network and its optimizer (docs/method.md)."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
     scenario: str
     scenario_overrides: dict[str, Any] = Field(default_factory=dict)

@@ -19,15 +19,12 @@ import torch
 
 from rllib_office.planning.config import PlanningModelConfig
 from rllib_office.planning.model import PlanningModel
+from rllib_office.planning.prediction import office_of, prediction_errors
 from rllib_office.sim.office import Office
-from rllib_office.sim.scenario import HOURS, load_scenario
+from rllib_office.sim.scenario import HOURS
 
 # Streams of the config's seed: the data days' draw, the split and torch, the test days.
 _DATA_STREAM, _FIT_STREAM, _TEST_STREAM = 0, 1, 2
-
-
-def office_of(config: PlanningModelConfig) -> Office:
-    return Office(load_scenario(config.scenario, **config.scenario_overrides))
 
 
 def random_days(office: Office, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
@@ -39,20 +36,6 @@ def random_days(office: Office, n: int, rng: np.random.Generator) -> tuple[np.nd
 def data_days(config: PlanningModelConfig, office: Office) -> tuple[np.ndarray, np.ndarray]:
     """The config's `data_days` random days of the target office (seeded)."""
     return random_days(office, config.data_days, np.random.default_rng([config.seed, _DATA_STREAM]))
-
-
-def prediction_errors(
-    predict_wh: np.ndarray, office: Office, points: np.ndarray, demand: np.ndarray, tariff: np.ndarray | None = None
-) -> dict:
-    """Mean absolute error per hour (Wh), RMSE (Wh) and mean absolute error of the day's $;
-    `tariff`: each day's (N, 10), in an office whose tariff changes by day."""
-    err = predict_wh - demand
-    usd = office.outcome(points, predict_wh, tariff).cost_usd - office.outcome(points, demand, tariff).cost_usd
-    return {
-        "mae_wh": float(np.abs(err).mean()),
-        "rmse_wh": float(np.sqrt((err**2).mean())),
-        "usd_per_day_mae": float(np.abs(usd).mean()),
-    }
 
 
 def _errors(model: PlanningModel, office: Office, points: np.ndarray, demand: np.ndarray) -> dict[str, Any]:

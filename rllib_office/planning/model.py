@@ -23,27 +23,17 @@ from torch import nn
 
 from rllib_office.errors import ConfigError
 from rllib_office.planning.config import PlanningModelConfig
+from rllib_office.planning.prediction import STATS, day_inputs, input_size
 from rllib_office.sim.scenario import HOURS
 
 WEIGHTS_FILE, METADATA_FILE = "model.pt", "metadata.json"
 _ACTIVATIONS = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "silu": nn.SiLU}
-_STATS = ("x_mean", "x_std", "y_mean", "y_std", "y_min", "y_max")
 
 
 def model_inputs(points: torch.Tensor, inputs: str) -> torch.Tensor:
-    """The network's inputs of points (N, 10): the points, their ranks within the day (0 for the
-    lowest, ties to the earlier hour, as the 2021 workers break them; scaled to [0, 1]), or both.
-    The ranks change only where two hours' points cross, so a model of them is piecewise constant
-    in the points: the office's bill moves in the same steps (docs/method.md)."""
-    if inputs == "points":
-        return points
-    order = torch.argsort(points.float(), dim=1, stable=True)  # float32 in every path: one order of near ties
-    ranks = torch.argsort(order, dim=1, stable=True).to(points.dtype) / (HOURS - 1)
-    return ranks if inputs == "ranks" else torch.cat([points, ranks], dim=1)
-
-
-def input_size(inputs: str) -> int:
-    return 2 * HOURS if inputs == "points_and_ranks" else HOURS
+    """The network's inputs of points (N, 10) as a tensor: `prediction.day_inputs` (the points,
+    their ranks within the day, or both), the one rule the numpy path reads too."""
+    return torch.from_numpy(day_inputs(points.detach().cpu().numpy(), inputs))
 
 
 def _std(x: np.ndarray) -> np.ndarray:
@@ -63,14 +53,14 @@ class PlanningModel(nn.Module):
         for a, b in zip(sizes[:-1], sizes[1:], strict=True):
             layers += [nn.Linear(a, b), _ACTIVATIONS[config.activation]()]
         self.net = nn.Sequential(*layers, nn.Linear(sizes[-1], HOURS))
-        for name in _STATS:  # identity until `set_statistics`; saved with the weights
+        for name in STATS:  # identity until `set_statistics`; saved with the weights
             size = sizes[0] if name.startswith("x_") else HOURS
             self.register_buffer(name, torch.ones(size) if name.endswith(("std", "max")) else torch.zeros(size))
         self.report: dict[str, Any] = {}
 
     def set_statistics(self, points: np.ndarray, demand_wh: np.ndarray) -> None:
         """Standardization (of the network's inputs) and clipping range from the training days."""
-        x = self.inputs(torch.as_tensor(np.asarray(points, np.float64))).numpy()
+        x = day_inputs(np.asarray(points, np.float64), self.config.inputs)
         stats = {
             "x_mean": x.mean(0),
             "x_std": _std(x),
@@ -116,14 +106,15 @@ class PlanningModel(nn.Module):
         return folder
 
     def get_state(self) -> dict[str, Any]:
-        """Picklable state (the algorithm checkpoints it): config, weights, report."""
-        weights = {k: v.detach().clone() for k, v in self.state_dict().items()}
+        """Picklable state (the algorithm checkpoints it): config, weights (numpy arrays, so the
+        state loads without torch: `prediction.StackedMembers` predicts from it), report."""
+        weights = {k: v.detach().cpu().numpy().copy() for k, v in self.state_dict().items()}
         return {"config": self.config.model_dump(mode="json"), "weights": weights, "report": dict(self.report)}
 
     @classmethod
     def from_state(cls, state: dict[str, Any]) -> PlanningModel:
         model = cls(PlanningModelConfig.model_validate(state["config"]))
-        model.load_state_dict(state["weights"])
+        model.load_state_dict({k: torch.as_tensor(v) for k, v in state["weights"].items()})
         model.report = dict(state["report"])
         return model.eval()
 

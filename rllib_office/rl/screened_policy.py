@@ -50,13 +50,14 @@ from rllib_office.control.day_loop import DayLoop, DayLoopSchedule
 from rllib_office.errors import ConfigError
 from rllib_office.planning.day_results import SCREENED_OUT
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
+from rllib_office.planning.prediction import member_bills
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, ScreenRule
 from rllib_office.pretrained.bundle import BUNDLE_FILE, is_bundle
 from rllib_office.rl.screened_policy_options import ScreenedPolicyOptions
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.env import OfficeEnv
 from rllib_office.sim.office import Office
-from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario, price_part
+from rllib_office.sim.scenario import OfficeChoice, Scenario, price_part
 
 # Deploy.role of a day (the module doc)
 UNSCREENED, FIRST_DAYS_TOU, POLICY, SCREENED_OUT_ROLE = "unscreened", "first_days_tou", "policy", "screened_out"
@@ -165,21 +166,16 @@ class ScreenedPolicy:
         return a.copy()
 
     def member_bills(self, actions: np.ndarray, tariff: np.ndarray) -> np.ndarray:
-        """Each member's predicted bill (K, N) of actions (N, 10) under the day's tariff."""
-        points = self.office.points_from_action(np.atleast_2d(actions))
-        demand = self.online.ensemble.predict_all(points)  # (K, N, 10)
-        k, n = demand.shape[:2]
-        cost = self.office.outcome(
-            np.repeat(points[None], k, 0).reshape(k * n, HOURS), demand.reshape(k * n, HOURS), tariff
-        )
-        return cost.cost_usd.reshape(k, n)
+        """Each member's predicted bill (K, N) of actions (N, 10) under the day's tariff, in numpy
+        (`prediction.StackedMembers`: no torch on an evening that refits nothing)."""
+        return member_bills(self.office, self.online.stacked(), actions, tariff)
 
     def choose(self, obs: np.ndarray) -> Deploy:
         """The policy's action if it passes the screen, else TOU's (before the first fit, the
         policy's action: what the evaluation deploys); changes nothing."""
         tariff = price_part(self.scenario, obs)
         a = self.action(obs)
-        if self.online.ensemble is None:
+        if not self.online.fitted:
             return Deploy(a, UNSCREENED)
         tou = self._tou(tariff)
         bills = self.member_bills(np.stack([a, tou]), tariff)
@@ -195,7 +191,7 @@ class ScreenedPolicy:
         """The screen's choice; before the first fit, the policy's action and TOU's on alternate days."""
         if self._open is not None:
             raise RuntimeError("the previous day was not observed")
-        if self.online.ensemble is None and self.days % 2:
+        if not self.online.fitted and self.days % 2:
             d = Deploy(self._tou(price_part(self.scenario, obs)), FIRST_DAYS_TOU)
         else:
             d = self.choose(obs)

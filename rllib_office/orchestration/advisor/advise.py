@@ -257,7 +257,7 @@ class Advisor:
         tariff: np.ndarray,
     ) -> tuple[Bill | None, Bill | None, float | None]:  # fmt: skip
         online = getattr(policy, "online", None)
-        if hasattr(policy, "member_bills") and online is not None and online.ensemble is not None:
+        if hasattr(policy, "member_bills") and online is not None and online.fitted:
             bills = policy.member_bills(np.stack([action, tou]), tariff)  # (K, 2)
             source = f"ensemble of {bills.shape[0]} members"
             # TOU's points against themselves bound nothing (0 by construction): no bound then
