@@ -597,7 +597,7 @@ def bench_advise_cmd(
     typer.echo(
         f"{r.kind} on {r.scenario}, {r.log_days} days of log: advice {r.in_process_s:.2f} s in process "
         f"({r.in_process_cpu_s:.2f} s CPU), {r.command_s:.2f} s as `rllib-office advise` in a fresh Python "
-        f"({r.command_cpu_s:.2f} s CPU)"
+        f"on the next day, {r.log_days + 1} days of log ({r.command_cpu_s:.2f} s CPU)"
     )
 
 

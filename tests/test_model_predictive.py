@@ -79,6 +79,29 @@ def _fitted_policy(scenario: str = "officelearn-2021", overrides: dict | None = 
     return policy
 
 
+def test_a_state_restores_and_predicts_without_torch_models_and_from_a_torch_state():
+    """The ensemble's state keeps numpy weights; restored, it predicts through
+    `prediction.StackedMembers` without building torch models, exactly as before the save, and a
+    state saved with torch tensors as weights (as before the numpy states) restores to the same."""
+    import torch
+
+    from rllib_office.planning.ensemble import OnlineEnsemble
+
+    policy = _fitted_policy()
+    points = policy.office.points_from_action(np.random.default_rng(1).uniform(-1, 1, (30, HOURS)))
+    expected = policy.predict_all(points)
+    state = policy.online.get_state()
+    assert all(isinstance(v, np.ndarray) for m in state["ensemble"] for v in m["weights"].values())
+    as_torch = {**state, "ensemble": [{**m, "weights": {k: torch.as_tensor(v) for k, v in m["weights"].items()}}
+                                      for m in state["ensemble"]]}  # fmt: skip
+    for saved in (state, as_torch):
+        online = OnlineEnsemble(policy.online.config)
+        online.set_state(saved)
+        assert np.array_equal(online.stacked().predict_all(points), expected)
+        assert online._models is None  # no torch model was built to predict
+        np.testing.assert_allclose(online.ensemble.predict_all(points), expected, atol=1e-3)
+
+
 # Two tariffs whose peaks are in different hours: their plans should shift demand differently.
 LATE_PEAK = np.array([0.103] * 5 + [0.4] * 3 + [0.103] * 2)
 EARLY_PEAK = np.array([0.4] * 3 + [0.103] * 7)

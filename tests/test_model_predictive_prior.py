@@ -204,9 +204,10 @@ def test_a_restored_prior_policy_continues_bit_for_bit(tmp_path):
 
 def test_a_later_evening_advises_without_loading_rllib(tmp_path):
     """The prior's table is made the first day it is needed and kept in the advisor's state: an
-    evening after the first fit, `rllib-office advise` in a fresh Python accepts the day and plans
-    (cmaes loaded, without scipy.stats: rllib_office.cma) without importing Ray or RLlib, to the
-    advice the same state gives in process."""
+    evening after the first fit that refits nothing, `rllib-office advise` in a fresh Python
+    accepts the day and plans (cmaes loaded, without scipy.stats: rllib_office.cma) without
+    importing Ray, RLlib or torch (the members predict from their numpy states), to the advice the
+    same state gives in process."""
     from own_session import advise_in_fresh_python, loaded_of
 
     from rllib_office.control.meter_export import SimulatedMeter
@@ -225,8 +226,8 @@ def test_a_later_evening_advises_without_loading_rllib(tmp_path):
         advice = run_advice(folder, log, None)
     write_day_log(logged.plus(meter.deploy(np.asarray(advice.points))), log)  # a planned day, then the evening
     lines, loaded, _ = advise_in_fresh_python([folder, "--log", log, "--json"])
-    assert not loaded_of(loaded, ("ray", "scipy.stats")), loaded_of(loaded, ("ray", "scipy.stats"))[:10]
-    assert "cmaes" in loaded and "torch" in loaded
+    assert not loaded_of(loaded, ("ray", "scipy.stats", "torch")), loaded_of(loaded, ("ray", "scipy.stats", "torch"))
+    assert "cmaes" in loaded
     fresh = json.loads(lines[-1])
     assert fresh["new_days"] == 1 and advice.role in ("plan", "mean_plan", "anchor", "tou")
     assert fresh["role"] in ("plan", "mean_plan", "anchor", "tou") and fresh["bill"]["source"].startswith("ensemble")

@@ -267,3 +267,74 @@ def test_a_least_seen_hour_probe_moves_only_the_hour_whose_demand_varied_least()
     assert len(seen) > 0 and policy.probes == len(seen)
     # With every probe failing the screen, none is deployed.
     _assert_no_probe_fails_the_screen({"plan": "least_seen_hour", "margin_usd": 12.0})
+
+
+@pytest.mark.parametrize("after_days, redrawn", [(None, True), (6, True), (7, False)])
+def test_thompson_else_least_seen_hour_redraws_only_where_thompson_finds_nothing(after_days, redrawn):
+    """probe.plan: thompson_else_least_seen_hour: a due probe (here 6 days after the last) is
+    thompson's plan where it passes its gate and the screen; else the anchor with its least-seen
+    hour redrawn, where `redraw_after_days` allows it (null: always; else only that many days after
+    the last probe)."""
+    _, c = _controller({"plan": "thompson_else_least_seen_hour", "redraw_after_days": after_days})
+    policy = c.policy
+    while len(c.day_log) < 15:  # past the first fit (day 10)
+        c.train()
+    g = np.asarray(c.env.scenario.tariff, np.float64)
+    policy.probe_affordable = lambda tariff: True
+    planned = np.full(HOURS, 0.25)
+    policy._thompson_probe = lambda *args: planned.copy()
+    policy.last_probe_day = policy.days - 6
+    assert np.array_equal(policy.probe(g).action, planned)  # thompson's plan where it passes
+    policy._thompson_probe = lambda *args: None
+    policy.last_probe_day = policy.days - 6
+    probe = policy.probe(g)
+    assert (probe is not None) == redrawn
+    if redrawn:
+        moved = np.flatnonzero(probe.action != policy.anchor(g))
+        assert moved.tolist() in ([policy.least_seen_hour()], [])
+
+
+@pytest.mark.parametrize("above, refit", [(1.0, True), (-1.0, False)])
+def test_a_day_billed_above_its_prediction_by_the_threshold_refits_at_once(above, refit):
+    """refit_on_surprise_usd: a day whose bill exceeds the members' mean prediction of it by more
+    than the threshold refits the ensemble at once (its fit count up by one, the day among the
+    fitted days); a day within the threshold waits for the schedule."""
+    _, c = _controller(None, refit_on_surprise_usd=5.0)
+    policy = c.policy
+    while len(c.day_log) < 12:  # past the first fit (day 10), not at a scheduled refit
+        c.train()
+    assert not policy.online.due()
+    obs, _ = c.env.reset(seed=0)
+    deploy = policy.next_day(obs)
+    g = policy._open_tariff
+    predicted = float(policy.member_bills(deploy.action[None, :], g).mean())
+    points = policy.office.points_from_action(deploy.action[None, :])[0]
+    fits, days, fitted = policy.online.fits, len(policy.online.points), policy.online.fitted_days
+    outcome = {"points": points, "demand_wh": policy.predict_all(points[None, :]).mean(axis=0)[0],
+               "cost_usd": predicted + 5.0 + above}  # fmt: skip
+    policy.observe(outcome)
+    assert policy.online.fits == fits + int(refit)
+    assert policy.online.fitted_days == (days + 1 if refit else fitted)
+
+
+def test_a_policy_pickled_before_its_newer_options_existed_restores_with_their_defaults():
+    """An advisor's state or a checkpoint pickled by code whose options lacked a field (here
+    refit_on_surprise_usd, probe.redraw_after_days, the members' inputs) unpickles with each
+    field's default (ConfigModel.__setstate__) and goes on deciding and learning days."""
+    import pickle
+
+    _, c = _controller({"plan": "thompson_else_least_seen_hour", "redraw_after_days": 4}, refit_on_surprise_usd=5.0)
+    while len(c.day_log) < 12:
+        c.train()
+    policy = c.policy
+    del policy.options.__dict__["refit_on_surprise_usd"]
+    del policy.options.probe.__dict__["redraw_after_days"]
+    del policy.online.config.member.__dict__["inputs"]
+    old = pickle.loads(pickle.dumps(policy))
+    assert old.options.refit_on_surprise_usd is None and old.options.probe.redraw_after_days is None
+    assert old.online.config.member.inputs == "points"  # the default of models saved before the field
+    obs, _ = c.env.reset(seed=0)
+    deploy = old.next_day(obs)
+    points = old.office.points_from_action(deploy.action[None, :])[0]
+    old.observe({"points": points, "demand_wh": old.predict_all(points[None, :]).mean(axis=0)[0], "cost_usd": 50.0})
+    assert old.days == policy.days + 1

@@ -36,7 +36,6 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
-import torch
 
 from rllib_office.cma import import_cmaes
 from rllib_office.control.controller import Deploy
@@ -52,20 +51,13 @@ from rllib_office.planning.day_results import (  # noqa: F401 (result keys, read
     plan_time_metrics,
 )
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
-from rllib_office.planning.model import model_inputs
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
+from rllib_office.planning.prediction import member_bills
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_DETERMINISTIC, DEPLOYED_TOU, ScreenRule
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.office import Office
 from rllib_office.sim.scenario import HOURS, OfficeChoice, Scenario, price_part  # noqa: F401 (tests read it here)
 
-_STATS = ("x_mean", "x_std", "y_mean", "y_std", "y_min", "y_max")  # PlanningModel's buffers
-_ACTIVATIONS = {
-    "relu": lambda x: np.maximum(x, 0.0),
-    "tanh": np.tanh,
-    "elu": lambda x: np.where(x > 0, x, np.expm1(np.minimum(x, 0.0))),
-    "silu": lambda x: x / (1.0 + np.exp(-x)),
-}
 _EXPLORE_STREAM, _BEST_STREAM = 11, 12  # of the experiment's seed: the days' draws, the evaluations'
 BOUNDS = np.array([[-1.0, 1.0]] * HOURS)
 _INSIDE = 1.0 - 1e-9  # CMA's mean strictly inside the box
@@ -147,45 +139,14 @@ class ModelPredictivePolicy:
         best = self.best_billed.get(tariff.tobytes())
         return best[1].copy() if best is not None else self.prior_action(tariff)
 
-    def _members(self) -> list[tuple[np.ndarray, np.ndarray]]:
-        """The members' layers stacked (weights (K, out, in), biases (K, out), float64), made once
-        per fit and never pickled (the state rebuilds it): the planner's thousands of small
-        predictions as a few batched matmuls instead of K torch calls each."""
-        if getattr(self, "_stacked", None) is None or self._stacked[0] != self.online.fits:
-            members = self.online.ensemble.members
-            linears = [i for i, m in enumerate(members[0].net) if isinstance(m, torch.nn.Linear)]
-
-            def stack(get) -> np.ndarray:
-                return np.stack([get(m).detach().numpy().astype(np.float64) for m in members])
-
-            layers = [(stack(lambda m, i=i: m.net[i].weight), stack(lambda m, i=i: m.net[i].bias)) for i in linears]
-            stats = {name: stack(lambda m, name=name: getattr(m, name))[:, None, :] for name in _STATS}
-            self._stacked = (self.online.fits, layers, stats)
-        return self._stacked[1:]
-
     def predict_all(self, points: np.ndarray) -> np.ndarray:
-        """Each member's demand (K, N, 10) in Wh: PlanningModel.forward (standardize, the MLP,
-        unstandardize, clip to the training days' range), all members at once in float64."""
-        layers, st = self._members()
-        member = self.online.config.member
-        act = _ACTIVATIONS[member.activation]
-        x = model_inputs(torch.from_numpy(np.atleast_2d(np.asarray(points, np.float64))), member.inputs).numpy()
-        h = (x[None] - st["x_mean"]) / st["x_std"]
-        for j, (w, b) in enumerate(layers):
-            h = h @ w.transpose(0, 2, 1) + b[:, None, :]
-            if j < len(layers) - 1:
-                h = act(h)
-        return np.clip(h * st["y_std"] + st["y_mean"], st["y_min"], st["y_max"])
+        """Each member's demand (K, N, 10) in Wh: PlanningModel.forward for all members at once, in
+        float64 numpy (`prediction.StackedMembers`; no torch on a day that refits nothing)."""
+        return self.online.stacked().predict_all(points)
 
     def member_bills(self, actions: np.ndarray, tariff: np.ndarray) -> np.ndarray:
         """Each member's predicted bill (K, N) of actions (N, 10) under the day's tariff."""
-        points = self.office.points_from_action(np.atleast_2d(actions))
-        demand = self.predict_all(points)  # (K, N, 10)
-        k, n = demand.shape[:2]
-        cost = self.office.outcome(
-            np.repeat(points[None], k, 0).reshape(k * n, HOURS), demand.reshape(k * n, HOURS), tariff
-        )
-        return cost.cost_usd.reshape(k, n)
+        return member_bills(self.office, self.online.stacked(), actions, tariff)
 
     def bound(self, action: np.ndarray, tariff: np.ndarray) -> float:
         """The screen's pessimistic bound of the action's saving against TOU's points of this tariff
@@ -240,18 +201,13 @@ class ModelPredictivePolicy:
             mean=x0, sigma=sigma, bounds=bounds, seed=seed, population_size=o.cma_popsize, n_max_resampling=0
         )
         best_x, best_f = x0, float(f(x0[None, :])[0])
-        threads = torch.get_num_threads()
-        torch.set_num_threads(self.online.config.member.torch_threads)
-        try:
-            for _ in range(o.cma_generations):
-                xs = np.stack([cma.ask() for _ in range(cma.population_size)])
-                fs = f(xs)
-                cma.tell(list(zip(xs, fs.tolist(), strict=True)))
-                i = int(np.argmin(fs))
-                if fs[i] < best_f:
-                    best_x, best_f = xs[i].copy(), float(fs[i])
-        finally:
-            torch.set_num_threads(threads)
+        for _ in range(o.cma_generations):
+            xs = np.stack([cma.ask() for _ in range(cma.population_size)])
+            fs = f(xs)
+            cma.tell(list(zip(xs, fs.tolist(), strict=True)))
+            i = int(np.argmin(fs))
+            if fs[i] < best_f:
+                best_x, best_f = xs[i].copy(), float(fs[i])
         return best_x
 
     def radius(self, tariff: np.ndarray) -> float | None:
@@ -286,7 +242,7 @@ class ModelPredictivePolicy:
             raise RuntimeError("the previous day was not observed")
         tariff = price_part(self.scenario, obs)
         tou = self.tou_action(tariff)
-        if self.online.ensemble is None:
+        if not self.online.fitted:
             noise = self.rng.normal(0.0, self.options.first_days_sigma, HOURS)
             if not self.has_prior:
                 return self._deploy(tariff, Deploy(np.clip(tou + noise, -1.0, 1.0), "explore"))
@@ -338,9 +294,10 @@ class ModelPredictivePolicy:
         `backoff` for each probe since a bill last beat the anchor's), when the budget affords it;
         `plan: thompson`: the plan over the whole box of one Thompson-drawn member's bill (from the
         anchor or a random start), deployed where that member bills it `gain_usd` below the anchor's
-        billed cost; `least_seen_hour`: the anchor with one hour redrawn (`least_seen_hour`). Either is
-        deployed only where it passes the screen against TOU's points (a plan that fails the screen is
-        never deployed)."""
+        billed cost; `least_seen_hour`: the anchor with one hour redrawn (`least_seen_hour`);
+        `thompson_else_least_seen_hour`: the first where it passes, else the second. A redraw is
+        made only while `redraw_due`. Each is deployed only where it passes the screen against
+        TOU's points (a plan that fails the screen is never deployed)."""
         o = self.options.probe
         best = self.best_billed.get(tariff.tobytes())
         if o is None or best is None:
@@ -351,20 +308,16 @@ class ModelPredictivePolicy:
         if not self.probe_affordable(tariff):
             return None
         member, seed = int(self.rng.integers(self.options.members)), int(self.rng.integers(2**31))
-        if o.plan == "least_seen_hour":
+        a = None if o.plan == "least_seen_hour" else self._thompson_probe(tariff, member, seed, best[0])
+        if a is None and o.plan != "thompson" and self.redraw_due():
             # The anchor with the hour whose demand varied least over the days so far set to a
             # seeded draw: what no member can propose (a constant hour is a constant output).
             a = self.anchor(tariff)
             a[self.least_seen_hour()] = np.random.default_rng(seed).uniform(-1.0, 1.0)
             if self.bound(a, tariff) > 0:
                 return None
-        else:
-            start = self.anchor(tariff)
-            if o.start == "random":
-                start = np.random.default_rng(seed).uniform(-1.0, 1.0, HOURS)
-            a = self.plan(tariff, "thompson", member, seed, start, True, o.sigma0)
-            if self.member_bills(a[None, :], tariff)[member, 0] > best[0] - o.gain_usd or self.bound(a, tariff) > 0:
-                return None
+        if a is None:
+            return None
         self.last_probe_day, self.probes, self.probes_since_gain = (
             self.days,
             self.probes + 1,
@@ -372,11 +325,29 @@ class ModelPredictivePolicy:
         )
         return Deploy(a, "probe", member)
 
+    def _thompson_probe(self, tariff: np.ndarray, member: int, seed: int, best_cost: float) -> np.ndarray | None:
+        """The drawn member's whole-box plan (from the anchor or a random start), or None where that
+        member bills it less than `gain_usd` below the anchor's billed cost or it fails the screen."""
+        o = self.options.probe
+        start = self.anchor(tariff)
+        if o.start == "random":
+            start = np.random.default_rng(seed).uniform(-1.0, 1.0, HOURS)
+        a = self.plan(tariff, "thompson", member, seed, start, True, o.sigma0)
+        if self.member_bills(a[None, :], tariff)[member, 0] > best_cost - o.gain_usd or self.bound(a, tariff) > 0:
+            return None
+        return a
+
     def least_seen_hour(self) -> int:
         """The hour whose demand spanned the smallest range over the ensemble's days (the earlier
         hour on ties)."""
         d = self.online.demand
         return int(np.argmin(d.max(axis=0) - d.min(axis=0)))
+
+    def redraw_due(self) -> bool:
+        """Whether the least-seen hour may be redrawn: on any due day, or (`redraw_after_days`)
+        only once that many days have passed since the last probe."""
+        after = self.options.probe.redraw_after_days
+        return after is None or self.last_probe_day is None or self.days - self.last_probe_day >= after
 
     def fallback(self, tariff: np.ndarray) -> tuple[np.ndarray, str]:
         """What a day deploys when no plan passes, and its role: with a prior, the anchor if the
@@ -409,13 +380,22 @@ class ModelPredictivePolicy:
         else:
             self.stale[key] = self.stale.get(key, 0) + 1
         self.days += 1
-        self.online.add_outcome(outcome)
+        self.online.add_outcome(outcome, refit=self.surprised(action, cost))
+
+    def surprised(self, action: np.ndarray, cost: float) -> bool:
+        """Whether the open day billed more than `refit_on_surprise_usd` above the members' mean
+        prediction of its bill (its members, before this day joins them)."""
+        threshold = self.options.refit_on_surprise_usd
+        if threshold is None or not self.online.fitted:
+            return False
+        predicted = float(self.member_bills(np.asarray(action, np.float64)[None, :], self._open_tariff).mean())
+        return cost - predicted > threshold
 
     def best_action(self, obs: np.ndarray) -> np.ndarray:
         """The members' mean plan for the day's tariff, screened (TOU's action before the first fit)."""
         tariff = price_part(self.scenario, obs)
         tou = self.tou_action(tariff)
-        if self.online.ensemble is None:
+        if not self.online.fitted:
             return self.anchor(tariff) if self.has_prior else tou
         seed = int(np.random.default_rng([self.seed, _BEST_STREAM, self.days]).integers(2**31))
         a = self.plan(tariff, "mean", None, seed, self._start(tariff))
@@ -438,7 +418,6 @@ class ModelPredictivePolicy:
         state["online"] = (self.online.config, self.online.get_state())
         state["_prior_table"], state["_prior_source"] = self.prior, None  # the table, never the function
         state.pop("office")
-        state.pop("_stacked", None)
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:

@@ -43,12 +43,19 @@ class ProbeOptions(ConfigModel):
         gt=0, le=2, allow_inf_nan=False,
         description="CMA-ES's initial step of a probe's plan (action units), over the whole box",
     )  # fmt: skip
-    plan: Literal["thompson", "least_seen_hour"] = Field(
+    plan: Literal["thompson", "least_seen_hour", "thompson_else_least_seen_hour"] = Field(
         default="thompson",
-        description="a probe's plan: thompson (a member's whole-box plan, gated on its gain) or least_seen_hour "
-        "(the anchor with its least-varied hour's action drawn at random; no gain gate); the default is the plan "
-        "of runs kept before the field",
+        description="a probe's plan: thompson (a member's whole-box plan, gated on its gain), least_seen_hour "
+        "(the anchor with its least-varied hour's action drawn at random; no gain gate), or "
+        "thompson_else_least_seen_hour (thompson's plan where it passes its gate and the screen, else "
+        "least_seen_hour's); the default is the plan of runs kept before the field",
     )
+    redraw_after_days: int | None = Field(
+        default=None, ge=1,
+        description="least_seen_hour and thompson_else_least_seen_hour: the least-seen hour is redrawn only once "
+        "this many days have passed since the last probe (with thompson_else_least_seen_hour, thompson's plan is "
+        "tried on every due day; a failed one keeps the day free); null: on any due day (where thompson's fails)",
+    )  # fmt: skip
     start: Literal["anchor", "random"] = Field(
         description="CMA-ES's mean for a probe's plan: the anchor, or a uniform draw in the box (seeded per day)"
     )
@@ -111,6 +118,12 @@ class ModelPredictiveOptions(DayRunSchedule):
     probe: ProbeOptions | None = Field(
         description="conservative probes beyond the trust radius (ProbeOptions); null: none"
     )
+    refit_on_surprise_usd: float | None = Field(
+        default=None, gt=0, allow_inf_nan=False,
+        description="refit the ensemble at once, not waiting for refit_every_days, when a day's bill exceeds the "
+        "members' mean prediction of it by more than this ($/day): a plan the members misjudged is not repeated "
+        "until the next scheduled fit; null: on schedule only (the default of runs kept before the field)",
+    )  # fmt: skip
 
     @field_validator("prior")
     @classmethod
