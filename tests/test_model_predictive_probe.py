@@ -338,3 +338,50 @@ def test_a_policy_pickled_before_its_newer_options_existed_restores_with_their_d
     points = old.office.points_from_action(deploy.action[None, :])[0]
     old.observe({"points": points, "demand_wh": old.predict_all(points[None, :]).mean(axis=0)[0], "cost_usd": 50.0})
     assert old.days == policy.days + 1
+
+
+@pytest.mark.slow
+def test_an_unseen_swap_probe_swaps_two_hours_of_the_anchor_into_an_order_no_day_showed():
+    """probe.plan: unseen_swap_else_thompson: a probe that moves the anchor's order is the anchor
+    with two hours' actions swapped into an order of the points no earlier real day showed, of the
+    swaps passing the screen the one the lowest member bills least, and it passes the screen
+    against TOU's points; with every swap's order in the log there is no swap to probe."""
+    _, c = _controller({"plan": "unseen_swap_else_thompson", "margin_usd": 12.0})
+    policy, next_day, swaps = c.policy, c.policy.next_day, []
+    i, j = np.triu_indices(HOURS, 1)
+
+    def orders(actions: np.ndarray) -> list[bytes]:
+        return [r.tobytes() for r in policy.ranks(policy.office.points_from_action(np.atleast_2d(actions)))]
+
+    def every_swap(anchor: np.ndarray) -> np.ndarray:
+        every = np.repeat(anchor[None, :], len(i), axis=0)
+        every[np.arange(len(i)), i], every[np.arange(len(i)), j] = anchor[j], anchor[i]
+        return every
+
+    def checked(obs):
+        g = np.asarray(c.env.scenario.tariff, np.float64)
+        anchor, seen = policy.anchor(g), {r.tobytes() for r in policy.ranks(policy.online.points)}
+        deploy = next_day(obs)
+        moved = np.flatnonzero(deploy.action != anchor)
+        if deploy.role == "probe" and len(moved) == 2 and np.array_equal(deploy.action[moved], anchor[moved[::-1]]):
+            assert orders(deploy.action)[0] not in seen, "a swap into an order the log had shown"
+            every = every_swap(anchor)
+            fresh = [k for k, r in enumerate(orders(every)) if r not in seen]
+            optimistic = policy.member_bills(every[fresh], g).min(axis=0)
+            mine = policy.member_bills(deploy.action[None, :], g).min()
+            better = [k for k, b in zip(fresh, optimistic, strict=True) if b < mine and policy.bound(every[k], g) <= 0]
+            assert not better, "a swap the members bill above one that passes the screen"
+            bills = policy.member_bills(np.stack([deploy.action, tou_action(c.env.scenario, g)]), g)
+            assert ScreenRule(1, policy.options.kappa).bounds(bills[:, :1], bills[:, 1])[0] <= 0
+            swaps.append(policy.days)
+        return deploy
+
+    policy.next_day = checked
+    while len(c.day_log) < 60:
+        c.train()
+    assert swaps, "no swap probe in 60 days"
+    g = np.asarray(c.env.scenario.tariff, np.float64)
+    shown = policy.office.points_from_action(every_swap(policy.anchor(g)))
+    policy.online.points = np.concatenate([policy.online.points, shown])
+    assert policy.unseen_swap(g) is None
+    _assert_no_probe_fails_the_screen({"plan": "unseen_swap_else_thompson", "margin_usd": 12.0})

@@ -52,7 +52,7 @@ from rllib_office.planning.day_results import (  # noqa: F401 (result keys, read
 )
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
 from rllib_office.planning.mpc_options import ModelPredictiveOptions
-from rllib_office.planning.prediction import member_bills
+from rllib_office.planning.prediction import day_inputs, member_bills
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_DETERMINISTIC, DEPLOYED_TOU, ScreenRule
 from rllib_office.sim.baselines import tou_action
 from rllib_office.sim.office import Office
@@ -295,8 +295,9 @@ class ModelPredictivePolicy:
         `plan: thompson`: the plan over the whole box of one Thompson-drawn member's bill (from the
         anchor or a random start), deployed where that member bills it `gain_usd` below the anchor's
         billed cost; `least_seen_hour`: the anchor with one hour redrawn (`least_seen_hour`);
-        `thompson_else_least_seen_hour`: the first where it passes, else the second. A redraw is
-        made only while `redraw_due`. Each is deployed only where it passes the screen against
+        `thompson_else_least_seen_hour`: the first where it passes, else the second (a redraw is
+        made only while `redraw_due`); `unseen_swap_else_thompson`: `unseen_swap` where one passes,
+        else thompson's. Each is deployed only where it passes the screen against
         TOU's points (a plan that fails the screen is never deployed)."""
         o = self.options.probe
         best = self.best_billed.get(tariff.tobytes())
@@ -308,8 +309,13 @@ class ModelPredictivePolicy:
         if not self.probe_affordable(tariff):
             return None
         member, seed = int(self.rng.integers(self.options.members)), int(self.rng.integers(2**31))
-        a = None if o.plan == "least_seen_hour" else self._thompson_probe(tariff, member, seed, best[0])
-        if a is None and o.plan != "thompson" and self.redraw_due():
+        if o.plan == "unseen_swap_else_thompson":
+            a = self.unseen_swap(tariff)
+            if a is None:
+                a = self._thompson_probe(tariff, member, seed, best[0])
+        else:
+            a = None if o.plan == "least_seen_hour" else self._thompson_probe(tariff, member, seed, best[0])
+        if a is None and o.plan in ("least_seen_hour", "thompson_else_least_seen_hour") and self.redraw_due():
             # The anchor with the hour whose demand varied least over the days so far set to a
             # seeded draw: what no member can propose (a constant hour is a constant output).
             a = self.anchor(tariff)
@@ -336,6 +342,36 @@ class ModelPredictivePolicy:
         if self.member_bills(a[None, :], tariff)[member, 0] > best_cost - o.gain_usd or self.bound(a, tariff) > 0:
             return None
         return a
+
+    @staticmethod
+    def ranks(points: np.ndarray) -> np.ndarray:
+        """Each day's ranks (N, 10) of points (N, 10): 0 for the hour of the lowest points, ties to
+        the earlier hour (`prediction.day_inputs`, the rank members' inputs)."""
+        return np.rint(day_inputs(np.atleast_2d(points), "ranks") * (HOURS - 1)).astype(np.int64)
+
+    def unseen_swap(self, tariff: np.ndarray) -> np.ndarray | None:
+        """The anchor with two hours' actions swapped into an order of the points no real day has
+        shown (a rank vector outside the log), the swap the members bill least at their most
+        optimistic (the lowest member's bill) first, the first that passes the screen; None where
+        every swap's order has been deployed or none passes. An order no day showed is an input no
+        rank member was fit on, where its prediction is a guess: the probe bills it. A swap is the
+        least change of the anchor's order, and an anchor has 45: its swaps end, until a cheaper
+        bill moves the anchor."""
+        a = self.anchor(tariff)
+        seen = {r.tobytes() for r in self.ranks(self.online.points)}
+        i, j = np.triu_indices(HOURS, 1)
+        swaps = np.repeat(a[None, :], len(i), axis=0)
+        k = np.arange(len(i))
+        swaps[k, i], swaps[k, j] = a[j], a[i]
+        orders = self.ranks(self.office.points_from_action(swaps))
+        fresh = list({r.tobytes(): n for n, r in enumerate(orders) if r.tobytes() not in seen}.values())
+        if not fresh:
+            return None
+        optimistic = self.member_bills(swaps[fresh], tariff).min(axis=0)
+        for n in np.argsort(optimistic, kind="stable"):
+            if self.bound(swaps[fresh[n]], tariff) <= 0:
+                return swaps[fresh[n]]
+        return None
 
     def least_seen_hour(self) -> int:
         """The hour whose demand spanned the smallest range over the ensemble's days (the earlier

@@ -21,7 +21,8 @@ Exploration = Literal["thompson", "optimism", "mean"]
 class ProbeOptions(ConfigModel):
     """Conservative probes (docs/method.md, "With rank members and probes"): on some days, a plan
     beyond the trust radius (`plan`: one Thompson-drawn member's over the whole box, deployed only
-    where that member bills it below the anchor; or the anchor with its least-varied hour redrawn),
+    where that member bills it below the anchor; the anchor with its least-varied hour redrawn; or
+    the anchor with two hours swapped into an order of the points no real day has shown),
     deployed only where it passes the screen against TOU's points and the trailing window's bill
     would stay below TOU's even if the probe billed the worst day the office has billed."""
 
@@ -43,12 +44,14 @@ class ProbeOptions(ConfigModel):
         gt=0, le=2, allow_inf_nan=False,
         description="CMA-ES's initial step of a probe's plan (action units), over the whole box",
     )  # fmt: skip
-    plan: Literal["thompson", "least_seen_hour", "thompson_else_least_seen_hour"] = Field(
+    plan: Literal["thompson", "least_seen_hour", "thompson_else_least_seen_hour", "unseen_swap_else_thompson"] = Field(
         default="thompson",
         description="a probe's plan: thompson (a member's whole-box plan, gated on its gain), least_seen_hour "
-        "(the anchor with its least-varied hour's action drawn at random; no gain gate), or "
+        "(the anchor with its least-varied hour's action drawn at random; no gain gate), "
         "thompson_else_least_seen_hour (thompson's plan where it passes its gate and the screen, else "
-        "least_seen_hour's); the default is the plan of runs kept before the field",
+        "least_seen_hour's), or unseen_swap_else_thompson (the anchor with two hours' points swapped into an order "
+        "no real day showed, the one the lowest member bills least first, where it passes the screen; else "
+        "thompson's plan); the default is the plan of runs kept before the field",
     )
     redraw_after_days: int | None = Field(
         default=None, ge=1,
