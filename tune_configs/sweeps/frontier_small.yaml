@@ -1,14 +1,15 @@
 # The frontier (issue 25) as far as a 2-core machine takes it in about an hour: the suite's best
 # day-planning controller (model-predictive with the pretrained prior, probes and swaps) beside
 # Optuna's GP and CMA-ES on every office, and CMA-ES per price profile on the real-time-price
-# office; 5 seeds x 1,000 real days. The rtp arm's prior is the SAC pretrained on the rtp dataset
-# (rllib_office/pretrained/pretrain_sac_rtp), so each office is its own entry (a grid cannot pick a
-# prior per office). frontier.yaml is the whole frontier (composite BO and every model-predictive
-# variant, 140 trials; composite BO takes about 26 s a day here, so it is for a bigger node).
+# office; 3 seeds x 1,000 real days (about 50 minutes here). The rtp arm's prior is the SAC
+# pretrained on the rtp dataset (rllib_office/pretrained/pretrain_sac_rtp), so each office is its
+# own entry (a grid cannot pick a prior per office). frontier.yaml is the whole frontier
+# (composite BO and every model-predictive variant, 140 trials; composite BO takes about 26 s a day
+# here, so it is for a bigger node).
 #   rllib-office sweep frontier_small --out results/sweeps/frontier_small --num-cpus 2
 #   rllib-office report results/sweeps/frontier_small
 name: frontier_small
-description: model-predictive (prior, probes, swaps) beside GP and CMA-ES on every office, and CMA-ES per price profile on rtp, 5 seeds, 1,000 real days.
+description: model-predictive (prior, probes, swaps) beside GP and CMA-ES on every office, and CMA-ES per price profile on rtp, 3 seeds, 1,000 real days.
 expect: >-
   Model-predictive below TOU from day 1 on officelearn-2021 (a data cost of 0) with the least regret
   by day 1,000; GP and CMA-ES pay 40-150 days before they beat TOU on every office.
@@ -52,7 +53,7 @@ experiments:
       scenario: officelearn-2021-rtp
       blackbox: {real_days: 1000, context: observation, eval_days: 20}
 grid:
-  seed: [0, 1, 2, 3, 4]
+  seed: [0, 1, 2]              # 5 on a bigger node: --set grid.seed=[0,1,2,3,4]
 paper: harder_offices          # the paper reports no figure on three of these offices
 max_concurrent_trials: 2      # one trial per core on this machine; 16 on a 16-core node
 resources_per_trial: {cpu: 1}
