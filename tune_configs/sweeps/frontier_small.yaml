@@ -1,7 +1,7 @@
 # The frontier (issue 25) as far as a 2-core machine takes it in about an hour: the suite's best
 # day-planning controller (model-predictive with the pretrained prior, probes and swaps) beside
 # Optuna's GP and CMA-ES on every office, and CMA-ES per price profile on the real-time-price
-# office; 3 seeds x 1,000 real days (about 50 minutes here). The rtp arm's prior is the SAC
+# office; 3 seeds x 1,000 real days (about 42 minutes here). The rtp arm's prior is the SAC
 # pretrained on the rtp dataset (rllib_office/pretrained/pretrain_sac_rtp), so each office is its
 # own entry (a grid cannot pick a prior per office). frontier.yaml is the whole frontier
 # (composite BO and every model-predictive variant, 140 trials; composite BO takes about 26 s a day
