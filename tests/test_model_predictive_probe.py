@@ -45,11 +45,11 @@ def _assert_no_probe_fails_the_screen(probe: dict) -> None:
     policy, probe_of = c.policy, c.policy.probe
 
     def failing_probe(tariff):
-        policy.bound = lambda action, tariff: np.inf
+        policy.bounds = lambda actions, tariff, bills=None: np.full(len(actions), np.inf)  # `bound`'s too
         try:
             return probe_of(tariff)
         finally:
-            del policy.bound
+            del policy.bounds
 
     policy.probe = failing_probe
     while len(c.day_log) < 60:
@@ -292,6 +292,35 @@ def test_thompson_else_least_seen_hour_redraws_only_where_thompson_finds_nothing
     if redrawn:
         moved = np.flatnonzero(probe.action != policy.anchor(g))
         assert moved.tolist() in ([policy.least_seen_hour()], [])
+
+
+@pytest.mark.parametrize("plan, falls_back", [("unseen_swap", False), ("unseen_swap_else_thompson", True)])
+def test_swap_probes_end_with_the_anchors_swaps_unless_thompson_follows(plan, falls_back):
+    """probe.plan: unseen_swap: a due probe is a swap of two of the anchor's hours while an order
+    of them is unseen, and none once every swap's order is in the log (no Thompson plan);
+    unseen_swap_else_thompson: thompson's plan then."""
+    _, c = _controller({"plan": plan})
+    policy = c.policy
+    while len(c.day_log) < 15:  # past the first fit (day 10)
+        c.train()
+    g = np.asarray(c.env.scenario.tariff, np.float64)
+    policy.probe_affordable = lambda tariff: True
+    policy.bounds = lambda actions, tariff, bills=None: np.zeros(len(actions))  # every plan passes the screen
+    planned = np.full(HOURS, 0.25)
+    policy._thompson_probe = lambda *args: planned.copy()
+    policy.last_probe_day = policy.days - 6
+    anchor = policy.anchor(g)
+    moved = np.flatnonzero(policy.probe(g).action != anchor)
+    assert len(moved) == 2  # a swap while one is unseen, either plan
+    i, j = np.triu_indices(HOURS, 1)
+    every = np.repeat(anchor[None, :], len(i), axis=0)
+    every[np.arange(len(i)), i], every[np.arange(len(i)), j] = anchor[j], anchor[i]
+    policy.online.points = np.concatenate([policy.online.points, policy.office.points_from_action(every)])
+    policy.last_probe_day = policy.days - 6
+    probe = policy.probe(g)
+    assert (probe is not None) == falls_back
+    if falls_back:
+        assert np.array_equal(probe.action, planned)
 
 
 @pytest.mark.parametrize("above, refit", [(1.0, True), (-1.0, False)])

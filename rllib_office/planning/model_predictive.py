@@ -51,7 +51,7 @@ from rllib_office.planning.day_results import (  # noqa: F401 (result keys, read
     plan_time_metrics,
 )
 from rllib_office.planning.ensemble import EnsembleConfig, OnlineEnsemble
-from rllib_office.planning.mpc_options import ModelPredictiveOptions
+from rllib_office.planning.mpc_options import PROBE_STEPS, ModelPredictiveOptions
 from rllib_office.planning.prediction import day_inputs, member_bills
 from rllib_office.planning.screen import DEPLOYED_CANDIDATE, DEPLOYED_DETERMINISTIC, DEPLOYED_TOU, ScreenRule
 from rllib_office.sim.baselines import tou_action
@@ -148,13 +148,19 @@ class ModelPredictivePolicy:
         """Each member's predicted bill (K, N) of actions (N, 10) under the day's tariff."""
         return member_bills(self.office, self.online.stacked(), actions, tariff)
 
-    def bound(self, action: np.ndarray, tariff: np.ndarray) -> float:
-        """The screen's pessimistic bound of the action's saving against TOU's points of this tariff
-        (with `screen_anchor`, the larger of that and the bound against the anchor's points: the
-        plan must pass both)."""
+    def bounds(self, actions: np.ndarray, tariff: np.ndarray, bills: np.ndarray | None = None) -> np.ndarray:
+        """The screen's pessimistic bound (N,) of each action's (N, 10) saving against TOU's points
+        of this tariff (with `screen_anchor`, the larger of that and the bound against the anchor's
+        points: a plan must pass both); `bills`: the members' bills of the actions (K, N) where
+        the caller has them. The references are billed once for all N."""
         refs = [self.tou_action(tariff)] + ([self.anchor(tariff)] if self.options.screen_anchor else [])
-        bills = self.member_bills(np.stack([action, *refs]), tariff)
-        return max(float(self.screen.bounds(bills[:, :1], bills[:, j])[0]) for j in range(1, len(refs) + 1))
+        ref_bills = self.member_bills(np.stack(refs), tariff)
+        bills = self.member_bills(actions, tariff) if bills is None else bills
+        return np.max([self.screen.bounds(bills, ref_bills[:, j]) for j in range(len(refs))], axis=0)
+
+    def bound(self, action: np.ndarray, tariff: np.ndarray) -> float:
+        """`bounds` of one action."""
+        return float(self.bounds(action[None, :], tariff)[0])
 
     def tou_bound(self, action: np.ndarray, tariff: np.ndarray) -> float:
         """The screen's bound against TOU's points alone (the fallback's test)."""
@@ -291,14 +297,14 @@ class ModelPredictivePolicy:
 
     def probe(self, tariff: np.ndarray) -> Deploy | None:
         """A probe day's deploy (role `probe`), or None: at most one in `every_days` days (times
-        `backoff` for each probe since a bill last beat the anchor's), when the budget affords it;
-        `plan: thompson`: the plan over the whole box of one Thompson-drawn member's bill (from the
-        anchor or a random start), deployed where that member bills it `gain_usd` below the anchor's
-        billed cost; `least_seen_hour`: the anchor with one hour redrawn (`least_seen_hour`);
-        `thompson_else_least_seen_hour`: the first where it passes, else the second (a redraw is
-        made only while `redraw_due`); `unseen_swap_else_thompson`: `unseen_swap` where one passes,
-        else thompson's. Each is deployed only where it passes the screen against
-        TOU's points (a plan that fails the screen is never deployed)."""
+        `backoff` for each probe since a bill last beat the anchor's), when the budget affords it.
+        The plan's steps (`mpc_options.PROBE_STEPS`) are tried in order, the first plan made is
+        deployed: `thompson`, the plan over the whole box of one Thompson-drawn member's bill (from
+        the anchor or a random start) where that member bills it `gain_usd` below the anchor's
+        billed cost; `unseen_swap`, the anchor with two hours swapped into an order no day showed;
+        `least_seen_hour`, the anchor with one hour redrawn (only while `redraw_due`). Each makes a
+        plan only where it passes the screen against TOU's points (a plan that fails the screen is
+        never deployed)."""
         o = self.options.probe
         best = self.best_billed.get(tariff.tobytes())
         if o is None or best is None:
@@ -309,19 +315,12 @@ class ModelPredictivePolicy:
         if not self.probe_affordable(tariff):
             return None
         member, seed = int(self.rng.integers(self.options.members)), int(self.rng.integers(2**31))
-        if o.plan == "unseen_swap_else_thompson":
-            a = self.unseen_swap(tariff)
-            if a is None:
-                a = self._thompson_probe(tariff, member, seed, best[0])
-        else:
-            a = None if o.plan == "least_seen_hour" else self._thompson_probe(tariff, member, seed, best[0])
-        if a is None and o.plan in ("least_seen_hour", "thompson_else_least_seen_hour") and self.redraw_due():
-            # The anchor with the hour whose demand varied least over the days so far set to a
-            # seeded draw: what no member can propose (a constant hour is a constant output).
-            a = self.anchor(tariff)
-            a[self.least_seen_hour()] = np.random.default_rng(seed).uniform(-1.0, 1.0)
-            if self.bound(a, tariff) > 0:
-                return None
+        steps = {
+            "thompson": lambda: self._thompson_probe(tariff, member, seed, best[0]),
+            "unseen_swap": lambda: self.unseen_swap(tariff),
+            "least_seen_hour": lambda: self._redraw_probe(tariff, seed),
+        }
+        a = next((a for a in (steps[step]() for step in PROBE_STEPS[o.plan]) if a is not None), None)
         if a is None:
             return None
         self.last_probe_day, self.probes, self.probes_since_gain = (
@@ -330,6 +329,16 @@ class ModelPredictivePolicy:
             self.probes_since_gain + 1,
         )
         return Deploy(a, "probe", member)
+
+    def _redraw_probe(self, tariff: np.ndarray, seed: int) -> np.ndarray | None:
+        """The anchor with the hour whose demand varied least over the days so far set to a seeded
+        draw (what no member can propose: a constant hour is a constant output), made only while
+        `redraw_due`; None where it is not due or fails the screen."""
+        if not self.redraw_due():
+            return None
+        a = self.anchor(tariff)
+        a[self.least_seen_hour()] = np.random.default_rng(seed).uniform(-1.0, 1.0)
+        return a if self.bound(a, tariff) <= 0 else None
 
     def _thompson_probe(self, tariff: np.ndarray, member: int, seed: int, best_cost: float) -> np.ndarray | None:
         """The drawn member's whole-box plan (from the anchor or a random start), or None where that
@@ -367,10 +376,12 @@ class ModelPredictivePolicy:
         fresh = list({r.tobytes(): n for n, r in enumerate(orders) if r.tobytes() not in seen}.values())
         if not fresh:
             return None
-        optimistic = self.member_bills(swaps[fresh], tariff).min(axis=0)
-        for n in np.argsort(optimistic, kind="stable"):
-            if self.bound(swaps[fresh[n]], tariff) <= 0:
-                return swaps[fresh[n]]
+        candidates = swaps[fresh]
+        bills = self.member_bills(candidates, tariff)
+        passing = self.bounds(candidates, tariff, bills) <= 0
+        for n in np.argsort(bills.min(axis=0), kind="stable"):
+            if passing[n]:
+                return candidates[n]
         return None
 
     def least_seen_hour(self) -> int:

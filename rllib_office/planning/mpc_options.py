@@ -4,7 +4,7 @@ experiment schema imports it before anything heavy loads."""
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 from pydantic import Field, field_validator
 
@@ -16,6 +16,20 @@ from rllib_office.control.schedule import DayRunSchedule
 # optimism: the members' mean bill minus optimism_beta times their sd (optimism under uncertainty);
 # mean: the members' mean bill (greedy: no exploration beyond the ensemble's own disagreement).
 Exploration = Literal["thompson", "optimism", "mean"]
+
+# A probe's plan (ProbeOptions.plan): the steps it tries in order, the first that gives a plan
+# passing its gate and the screen is deployed (ModelPredictivePolicy.probe; docs/method.md).
+ProbePlan = Literal[
+    "thompson", "least_seen_hour", "thompson_else_least_seen_hour", "unseen_swap_else_thompson", "unseen_swap"
+]
+PROBE_STEPS: dict[str, tuple[str, ...]] = {
+    "thompson": ("thompson",),
+    "least_seen_hour": ("least_seen_hour",),
+    "thompson_else_least_seen_hour": ("thompson", "least_seen_hour"),
+    "unseen_swap_else_thompson": ("unseen_swap", "thompson"),
+    "unseen_swap": ("unseen_swap",),
+}
+assert set(PROBE_STEPS) == set(get_args(ProbePlan)), "each probe plan names its steps"
 
 
 class ProbeOptions(ConfigModel):
@@ -44,14 +58,15 @@ class ProbeOptions(ConfigModel):
         gt=0, le=2, allow_inf_nan=False,
         description="CMA-ES's initial step of a probe's plan (action units), over the whole box",
     )  # fmt: skip
-    plan: Literal["thompson", "least_seen_hour", "thompson_else_least_seen_hour", "unseen_swap_else_thompson"] = Field(
+    plan: ProbePlan = Field(
         default="thompson",
         description="a probe's plan: thompson (a member's whole-box plan, gated on its gain), least_seen_hour "
         "(the anchor with its least-varied hour's action drawn at random; no gain gate), "
         "thompson_else_least_seen_hour (thompson's plan where it passes its gate and the screen, else "
-        "least_seen_hour's), or unseen_swap_else_thompson (the anchor with two hours' points swapped into an order "
-        "no real day showed, the one the lowest member bills least first, where it passes the screen; else "
-        "thompson's plan); the default is the plan of runs kept before the field",
+        "least_seen_hour's), unseen_swap (the anchor with two hours' points swapped into an order no real day "
+        "showed, the one the lowest member bills least first, where it passes the screen; none once every swap "
+        "of the anchor has been shown), or unseen_swap_else_thompson (unseen_swap's, else thompson's plan); the "
+        "default is the plan of runs kept before the field",
     )
     redraw_after_days: int | None = Field(
         default=None, ge=1,
