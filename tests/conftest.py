@@ -15,6 +15,34 @@ os.environ.setdefault("RAY_DEDUP_LOGS", "0")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
+# The files whose tests take longest (`pytest --durations=0`, summed per file), longest first.
+# scripts/test.sh runs `-n 2 --dist loadfile --no-loadscope-reorder`: xdist hands each worker a
+# whole file at a time, in collection order. Collected so, the long files start early and the
+# short ones fill in at the end, instead of one long file running alone while the other worker
+# waits (xdist's own order, by the number of tests in a file, ran the bucket test last). A file
+# not named keeps its place after these; a stale list costs balance, never a test.
+LONGEST_FIRST = (
+    "test_faults.py",
+    "test_storage.py",
+    "test_train.py",
+    "test_reverse_dagger.py",
+    "test_dagger.py",
+    "test_offline_algorithms.py",
+    "test_sweep.py",
+    "test_cluster.py",
+    "test_composite_bo.py",
+    "test_model_predictive.py",
+    "test_blackbox.py",
+    "test_interrupt.py",
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    """The long files first (LONGEST_FIRST), each file's tests together and in their own order."""
+    rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # a stable sort
+
+
 @pytest.fixture
 def moto_s3(tmp_path, monkeypatch):
     """A moto S3 server (tests/moto_s3.py) with one bucket, its environment set in this process too
