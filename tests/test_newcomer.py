@@ -67,8 +67,8 @@ MISTAKES = [
     ("misspelled experiment", ["train", "online_sac_smok"], "did you mean 'online_sac_smoke'"),
     ("misspelled sweep", ["sweep", "paper_figur"], "did you mean 'paper_figure'"),
     (
-        "best without its pretraining",
-        ["train", "best", "--set", "init_from={missing_run}"],
+        "a fine-tuning without its pretraining",
+        ["train", "offline_reverse_dagger_sac_screened", "--set", "init_from={missing_run}"],
         "make it with `rllib-office train pretrain_sac --out {missing_run}`",
     ),
 ]

@@ -1,21 +1,16 @@
-# The suite's best controller for the future-work goal (issue 15: data cost 0 in every seed, then
-# cheap early days, then near the oracle by day 1,000), as measured in the future_work sweep
-# (docs/results.md, 7 controllers x 5 seeds x 2,000 days, officelearn-2021): Offline-Reverse-DAgger
-# SAC with model-screened exploration, with the unscreened one the only controllers there with
-# data cost 0 in every seed (5 of 5), and of the two the lower regret over the first 1,000 days
-# ($18,633 +- 1,180). It does not reach the other two goals (CMA-ES is cheaper over days 100-249;
-# no controller is within 2% of the oracle by day 1,000 in every seed).
-#   rllib-office train best --out results/best                      # needs results/pretrain_sac
-#   rllib-office train best --out results/best_noisy --set scenario=officelearn-2021-noisy
-# Any of the offices (officelearn-2021, -noisy, mixed-office, -rtp: the ensemble bills each day at
-# its own tariff); on the rtp office start it from the pretraining on the rtp dataset, as the
-# harder_offices sweep does: --set init_from=results/pretrain_sac_rtp (pretrain_sac_rtp.yaml).
-# Measured on the noisy and rtp offices too, 5 seeds each (docs/offices.md; future_work_rtp.yaml).
-extends: offline_reverse_dagger_sac.yaml
+# The suite's best controller on officelearn-2021 (issue 25's frontier, docs/frontier.md): the
+# main job's model-predictive controller with the shipped pretrained prior and probes that swap
+# two of the best day's hours into an order no day showed (model_predictive_prior_probe_swap_only).
+# Over 1,000 real days, seeds 0-4: data cost 0 in every seed, regret $2,143 / $4,945 / $2,510 /
+# $3,401 / $3,414 against GP's $12,545 (mean, docs/results/practitioner), within 0.1% of the
+# oracle over its last 100 days (docs/method.md, "Swaps only"). It needs no pretraining run: its
+# prior is shipped (rllib_office/pretrained/pretrain_sac). On the other offices the frontier has
+# other winners: CMA-ES on the mixed office, GP or the redraw recipe with the rtp prior on
+# real-time prices (docs/frontier.md). The best SAC controller for the future-work goal is
+# offline_reverse_dagger_sac_screened.yaml.
+#   rllib-office train best --out results/best
+extends: model_predictive_prior_probe_swap_only.yaml
 name: best
-description: Offline-Reverse-DAgger SAC with model-screened exploration (8 candidates a day), 2,000 real days.
-init_from: results/pretrain_sac   # a finished pretrain run folder (rllib-office train pretrain_sac --out results/pretrain_sac)
-online:
-  real_days: 2000
-ensemble:
-  screen_candidates: 8
+description: >-
+  The suite's best controller on officelearn-2021: model-predictive with the shipped pretrained prior and probes
+  that swap two of the best day's hours into an order no real day showed (model_predictive_prior_probe_swap_only).

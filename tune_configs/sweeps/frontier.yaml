@@ -3,12 +3,12 @@
 # starts from the shipped pretrained SAC, rllib_office/pretrained/pretrain_sac).
 #   rllib-office sweep frontier --out results/sweeps/frontier
 #   rllib-office report results/sweeps/frontier
-# 4 offices x 5 seeds x 8 controllers = 160 trials of 1,000 days (frontier_small.yaml: the arms that fit
-# a 2-core machine). The pretrained arms (best.yaml,
+# 4 offices x 5 seeds x 9 controllers = 180 trials of 1,000 days (frontier_small.yaml: the arms that fit
+# a 2-core machine). The pretrained arms (offline_reverse_dagger_sac_screened.yaml,
 # Offline-Online SAC) and CMA-ES per price profile (rtp only) need a pretraining per office and
 # run in their office's own sweeps (practitioner, future_work_rtp).
 name: frontier
-description: composite_bo, model_predictive, model_predictive_prior, model_predictive_prior_probe, model_predictive_prior_probe_redraw and model_predictive_prior_probe_swap beside Optuna's GP and CMA-ES on every office, 5 seeds, 1,000 real days.
+description: composite_bo, model_predictive, model_predictive_prior, model_predictive_prior_probe, model_predictive_prior_probe_redraw, model_predictive_prior_probe_swap and best.yaml (swaps only) beside Optuna's GP and CMA-ES on every office, 5 seeds, 1,000 real days.
 experiments:
   - {config: composite_bo, label: "composite BO (qUCB, screened)"}
   - {config: model_predictive, label: "model-predictive (Thompson)"}
@@ -16,6 +16,7 @@ experiments:
   - {config: model_predictive_prior_probe, label: "model-predictive, prior, rank members, probes"}
   - {config: model_predictive_prior_probe_redraw, label: "model-predictive, prior, probes and redraws, refit on surprise"}
   - {config: model_predictive_prior_probe_swap, label: "model-predictive, prior, probes and swaps, refit on surprise"}
+  - {config: best, label: "best: model-predictive, prior, swaps only, refit on surprise"}
   - {config: gp, label: GP, overrides: {blackbox: {real_days: 1000}}}
   - {config: cmaes, label: CMA-ES, overrides: {blackbox: {real_days: 1000}}}
 grid:

@@ -4,7 +4,7 @@
 # office; 3 seeds x 1,000 real days (about 42 minutes here). The rtp arm's prior is the SAC
 # pretrained on the rtp dataset (rllib_office/pretrained/pretrain_sac_rtp), so each office is its
 # own entry (a grid cannot pick a prior per office). frontier.yaml is the whole frontier
-# (composite BO and every model-predictive variant, 140 trials; composite BO takes about 26 s a day
+# (composite BO and every model-predictive variant, 180 trials; composite BO takes about 26 s a day
 # here, so it is for a bigger node).
 #   rllib-office sweep frontier_small --out results/sweeps/frontier_small --num-cpus 2
 #   rllib-office report results/sweeps/frontier_small

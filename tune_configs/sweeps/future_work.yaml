@@ -1,6 +1,6 @@
 # The paper's future work beside what it tried: Reverse DAgger SAC (screened by the online planning
 # ensemble, rllib_office.planning.ensemble) and Offline-Reverse-DAgger SAC with and without the
-# screen (with it: best.yaml) and with the disagreement filter, against Online, Offline-Online and
+# screen (with it: offline_reverse_dagger_sac_screened.yaml) and with the disagreement filter, against Online, Offline-Online and
 # DAgger SAC and the best black-box controller (CMA-ES), officelearn-2021, 5 seeds, 2,000 real
 # days. The Offline-* arms start from pretrain.run (a finished pretrain_sac run; trained first into
 # OUT/pretrain when it is missing).
@@ -16,7 +16,7 @@ experiments:
     label: Reverse DAgger SAC screened
     overrides: {name: reverse_dagger_sac_screened, online: {real_days: 2000}, ensemble: {screen_candidates: 8}}
   - {config: offline_reverse_dagger_sac, label: Offline-Reverse-DAgger SAC, overrides: {online: {real_days: 2000}}}
-  - {config: best, label: Offline-Reverse-DAgger SAC screened}
+  - {config: offline_reverse_dagger_sac_screened, label: Offline-Reverse-DAgger SAC screened}
   - config: offline_reverse_dagger_sac   # the disagreement filter (off by default; docs/results.md)
     label: Offline-Reverse-DAgger SAC filtered
     overrides: {name: offline_reverse_dagger_sac_filtered, online: {real_days: 2000}, ensemble: {max_disagreement_usd: 5.0}}

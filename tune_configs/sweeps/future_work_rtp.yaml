@@ -1,6 +1,6 @@
 # The future-work controllers on the real-time-price office: Reverse DAgger SAC with the model
 # screen (its ensemble bills each day at the day's drawn tariff), without pretraining and
-# fine-tuning pretrain_sac_rtp (best.yaml's controller; and unscreened), beside Online SAC,
+# fine-tuning pretrain_sac_rtp (offline_reverse_dagger_sac_screened.yaml; and unscreened), beside Online SAC,
 # CMA-ES with one points vector and CMA-ES with one search per price profile;
 # officelearn-2021-rtp, 5 seeds, 2,000 real days, policies evaluated on 20 days (20 profiles).
 # The pretrained arms need results/pretrain_sac_rtp (trained first when missing, from
@@ -18,7 +18,7 @@ experiments:
       name: reverse_dagger_sac_screened
       online: {real_days: 2000, eval_days: 20}
       ensemble: {screen_candidates: 8}
-  - config: best
+  - config: offline_reverse_dagger_sac_screened
     label: Offline-Reverse-DAgger SAC screened
     overrides: {online: {eval_days: 20}}
   - config: offline_reverse_dagger_sac   # unscreened: what the screen does here (docs/offices.md)
