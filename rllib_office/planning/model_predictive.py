@@ -348,7 +348,8 @@ class ModelPredictivePolicy:
         if o.start == "random":
             start = np.random.default_rng(seed).uniform(-1.0, 1.0, HOURS)
         a = self.plan(tariff, "thompson", member, seed, start, True, o.sigma0)
-        if self.member_bills(a[None, :], tariff)[member, 0] > best_cost - o.gain_usd or self.bound(a, tariff) > 0:
+        bills = self.member_bills(a[None, :], tariff)  # billed once: the gate's and the screen's
+        if bills[member, 0] > best_cost - o.gain_usd or self.bounds(a[None, :], tariff, bills)[0] > 0:
             return None
         return a
 
